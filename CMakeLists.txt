@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.22)
+project(lcl VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Loosely coupled fusion of LiDAR SLAM and scene-coordinate-regression poses")
+
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+option(LCL_WERROR "Treat compiler warnings as errors" OFF)
+option(LCL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(LCL_CORE_ONLY "Build only core, factors, backend and io (sanitizer builds)" OFF)
+option(LCL_BUILD_BENCH "Build the benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+
+include(GNUInstallDirs)
+include(cmake/lcl_module.cmake)
+
+if(LCL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+add_subdirectory(core)
+add_subdirectory(factors)
+add_subdirectory(testing)
+add_subdirectory(backend)
+add_subdirectory(io)
+if(NOT LCL_CORE_ONLY)
+  add_subdirectory(eval)
+  add_subdirectory(frontends)
+  add_subdirectory(apps)
+endif()
+
+add_library(lcl_all INTERFACE)
+add_library(lcl::lcl ALIAS lcl_all)
+set_target_properties(lcl_all PROPERTIES EXPORT_NAME lcl)
+target_link_libraries(lcl_all INTERFACE ${LCL_MODULES})
+install(TARGETS lcl_all EXPORT lclTargets)
+
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/lclConfig.cmake.in ${PROJECT_BINARY_DIR}/lclConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lcl)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/lclConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(EXPORT lclTargets NAMESPACE lcl:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lcl)
+install(FILES ${PROJECT_BINARY_DIR}/lclConfig.cmake ${PROJECT_BINARY_DIR}/lclConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lcl)
+
+if(PROJECT_IS_TOP_LEVEL)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+  if(LCL_BUILD_BENCH AND NOT LCL_CORE_ONLY)
+    add_subdirectory(bench)
+  endif()
+endif()

@@ -1,0 +1,47 @@
+# The README's two commands: `make demo` and `make test`. Both install what they need first.
+BUILD      ?= build
+ASAN_BUILD ?= build-asan
+JOBS       ?= 2
+CMAKE_ARGS ?=
+
+FORMAT_FILES = $(shell git ls-files '*.hpp' '*.cpp' 2>/dev/null)
+
+.PHONY: deps configure build test unit-tests sanitize format-check consumer demo clean
+
+deps:
+	@bash scripts/install-deps.sh
+
+configure: deps
+	@cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DLCL_WERROR=ON $(CMAKE_ARGS) >/dev/null
+
+build: configure
+	@cmake --build $(BUILD) -j $(JOBS)
+
+unit-tests: build
+	@ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+
+# core, factors, backend and io tests again under AddressSanitizer + UBSan.
+sanitize: deps
+	@cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLCL_WERROR=ON \
+	  -DLCL_SANITIZE=ON -DLCL_CORE_ONLY=ON >/dev/null
+	@cmake --build $(ASAN_BUILD) -j $(JOBS)
+	@ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS)
+
+format-check: deps
+	@clang-format --dry-run --Werror $(FORMAT_FILES) && echo "format-check: $(words $(FORMAT_FILES)) files formatted"
+
+# Installs the package and builds a tiny project that uses find_package(lcl).
+consumer: build
+	@cmake --install $(BUILD) --prefix $(BUILD)/install >/dev/null
+	@cmake -S tests/consumer -B $(BUILD)/consumer -G Ninja -DCMAKE_PREFIX_PATH=$(CURDIR)/$(BUILD)/install >/dev/null
+	@cmake --build $(BUILD)/consumer >/dev/null
+	@$(BUILD)/consumer/lcl_consumer
+
+test: format-check unit-tests consumer sanitize
+
+demo: build
+	@$(BUILD)/bin/lcl optimize --input data/posegraph/sphere2500.g2o --solver lm
+
+clean:
+	rm -rf $(BUILD) $(ASAN_BUILD)

@@ -1,0 +1,71 @@
+#pragma once
+/// @file values.hpp
+/// A heterogeneous map from Key to variable value: poses (SE3), rotations (SO3) and
+/// fixed-size vectors of 1, 2, 3 or 6 entries. Typed access throws KeyNotFound or
+/// TypeMismatch naming the key.
+
+#include <Eigen/Core>
+#include <unordered_map>
+#include <variant>
+
+#include "lcl/core/key.hpp"
+#include "lcl/core/manifold.hpp"
+
+namespace lcl {
+
+using Vector1 = Eigen::Matrix<double, 1, 1>;
+
+/// Every type a variable may have.
+using Value = std::variant<SE3, SO3, Vector1, Vector2, Vector3, Vector6>;
+
+/// Tangent dimension of a value (6 for SE3, 3 for SO3, N for a vector).
+int tangentDim(const Value& value);
+/// `value ⊕ delta`; `delta` must have tangentDim(value) entries.
+Value retract(const Value& value, const Eigen::Ref<const VectorX>& delta);
+/// `y ⊖ x` for two values of the same type; throws TypeMismatch otherwise.
+VectorX localCoordinates(const Value& x, const Value& y);
+/// Name of the type held, for messages ("SE3", "Vector3", ...).
+const char* typeName(const Value& value);
+
+class Values {
+ public:
+  Values() = default;
+
+  /// Throws DuplicateKey if `key` exists, NumericalError if the value is not finite.
+  void insert(Key key, const Value& value);
+  /// Replaces an existing value of the same type; throws KeyNotFound / TypeMismatch.
+  void update(Key key, const Value& value);
+  /// Inserts or replaces, whatever was there.
+  void insertOrAssign(Key key, const Value& value);
+  /// Removes `key`; throws KeyNotFound.
+  void erase(Key key);
+
+  bool exists(Key key) const { return values_.count(key) > 0; }
+  std::size_t size() const { return values_.size(); }
+  bool empty() const { return values_.empty(); }
+
+  /// The value of `key` as a T; throws KeyNotFound or TypeMismatch.
+  template <class T>
+  const T& at(Key key) const {
+    const T* value = std::get_if<T>(&valueAt(key));
+    if (!value) throwTypeMismatch(key, typeid(T).name());
+    return *value;
+  }
+  /// The value of `key` whatever its type; throws KeyNotFound.
+  const Value& valueAt(Key key) const;
+
+  /// All keys in increasing order.
+  KeyVector keys() const;
+  /// Sum of the tangent dimensions of all values.
+  std::size_t dim() const;
+
+  auto begin() const { return values_.begin(); }
+  auto end() const { return values_.end(); }
+
+ private:
+  [[noreturn]] void throwTypeMismatch(Key key, const char* wanted) const;
+
+  std::unordered_map<Key, Value> values_;
+};
+
+}  // namespace lcl

@@ -1,0 +1,44 @@
+#include "lcl/core/factor.hpp"
+
+#include <string>
+
+namespace lcl {
+
+void Factor::print(std::ostream& os) const {
+  os << "Factor on";
+  for (Key key : keys_) os << ' ' << key;
+}
+
+NoiseModelFactor::NoiseModelFactor(KeyVector keys, NoiseModel noise_model)
+    : Factor(std::move(keys)), noise_model_(std::move(noise_model)) {}
+
+double NoiseModelFactor::error(const Values& values) const {
+  return noise_model_.loss(unwhitenedError(values));
+}
+
+void NoiseModelFactor::linearize(const Values& values, LinearizedFactor& out) const {
+  out.residual = unwhitenedError(values, &out.jacobians);
+  whitenInPlace(out.residual, out.jacobians);
+}
+
+void NoiseModelFactor::whitenInPlace(VectorX& r, std::vector<MatrixX>& J) const {
+  const MatrixX& R = noise_model_.sqrtInformation();
+  r = R * r;
+  const double scale = noise_model_.robustScale(r.norm());
+  r *= scale;
+  for (MatrixX& block : J) block = scale * (R * block);
+}
+
+namespace detail {
+
+void checkNoiseDim(const NoiseModel& noise_model, int residual_dim, const KeyVector& keys) {
+  if (noise_model.dim() == residual_dim) return;
+  std::string names;
+  for (Key key : keys) names += " " + key.toString();
+  throw InvalidArgument("factor on" + names + ": noise model has dimension " +
+                        std::to_string(noise_model.dim()) + ", residual has " +
+                        std::to_string(residual_dim));
+}
+
+}  // namespace detail
+}  // namespace lcl

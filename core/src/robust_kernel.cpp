@@ -1,0 +1,84 @@
+#include "lcl/core/robust_kernel.hpp"
+
+#include <cmath>
+
+#include "lcl/core/exceptions.hpp"
+
+namespace lcl {
+namespace {
+
+double checkedParameter(double value, const char* kernel) {
+  if (!(value > 0.0) || !std::isfinite(value)) {
+    throw InvalidArgument(std::string(kernel) + " kernel parameter must be finite and > 0, got " +
+                          std::to_string(value));
+  }
+  return value;
+}
+
+}  // namespace
+
+HuberKernel::HuberKernel(double k) : k_(checkedParameter(k, "huber")) {}
+double HuberKernel::loss(double d) const {
+  const double a = std::abs(d);
+  return a <= k_ ? 0.5 * d * d : k_ * a - 0.5 * k_ * k_;
+}
+double HuberKernel::weight(double d) const {
+  const double a = std::abs(d);
+  return a <= k_ ? 1.0 : k_ / a;
+}
+
+CauchyKernel::CauchyKernel(double k) : k_(checkedParameter(k, "cauchy")) {}
+double CauchyKernel::loss(double d) const {
+  return 0.5 * k_ * k_ * std::log1p(d * d / (k_ * k_));
+}
+double CauchyKernel::weight(double d) const { return 1.0 / (1.0 + d * d / (k_ * k_)); }
+
+GemanMcClureKernel::GemanMcClureKernel(double k) : k_(checkedParameter(k, "geman_mcclure")) {}
+double GemanMcClureKernel::loss(double d) const {
+  const double k2 = k_ * k_;
+  return 0.5 * k2 * d * d / (k2 + d * d);
+}
+double GemanMcClureKernel::weight(double d) const {
+  const double k2 = k_ * k_;
+  const double s = k2 + d * d;
+  return k2 * k2 / (s * s);
+}
+
+TukeyKernel::TukeyKernel(double k) : k_(checkedParameter(k, "tukey")) {}
+double TukeyKernel::loss(double d) const {
+  const double k2 = k_ * k_;
+  if (std::abs(d) > k_) return k2 / 6.0;
+  const double u = 1.0 - d * d / k2;
+  return k2 / 6.0 * (1.0 - u * u * u);
+}
+double TukeyKernel::weight(double d) const {
+  if (std::abs(d) > k_) return 0.0;
+  const double u = 1.0 - d * d / (k_ * k_);
+  return u * u;
+}
+
+DcsKernel::DcsKernel(double phi) : phi_(checkedParameter(phi, "dcs")) {}
+double DcsKernel::loss(double d) const {
+  const double d2 = d * d;
+  if (d2 <= phi_) return 0.5 * d2;
+  // Integral of w(d) d with w = (2 phi / (phi + d^2))^2, continuous at d^2 = phi.
+  return 1.5 * phi_ - 2.0 * phi_ * phi_ / (phi_ + d2);
+}
+double DcsKernel::weight(double d) const {
+  const double d2 = d * d;
+  if (d2 <= phi_) return 1.0;
+  const double s = 2.0 * phi_ / (phi_ + d2);
+  return s * s;
+}
+
+RobustKernelPtr makeRobustKernel(const std::string& name, double parameter) {
+  if (name == "huber") return std::make_shared<HuberKernel>(parameter);
+  if (name == "cauchy") return std::make_shared<CauchyKernel>(parameter);
+  if (name == "geman_mcclure") return std::make_shared<GemanMcClureKernel>(parameter);
+  if (name == "tukey") return std::make_shared<TukeyKernel>(parameter);
+  if (name == "dcs") return std::make_shared<DcsKernel>(parameter);
+  throw InvalidArgument("unknown robust kernel '" + name +
+                        "' (expected huber, cauchy, geman_mcclure, tukey or dcs)");
+}
+
+}  // namespace lcl

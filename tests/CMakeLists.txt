@@ -1,0 +1,25 @@
+include(GoogleTest)
+
+# lcl_add_test(NAME SOURCES ... LIBS ...): one GoogleTest executable, its tests discovered
+# when ctest runs. LCL_SHARED_DATA_DIR points at ../shared/data beside the checkout.
+function(lcl_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    LCL_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+    LCL_BUNDLED_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+  lcl_warnings(${name})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 600)
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(factors)
+add_subdirectory(backend)
+add_subdirectory(io)
+if(NOT LCL_CORE_ONLY)
+  add_subdirectory(eval)
+  add_subdirectory(frontends)
+  add_subdirectory(apps)
+endif()
