@@ -1,1 +1,8 @@
-# populated by the apps module
+find_package(CLI11 REQUIRED)
+
+add_executable(lcl
+  src/main.cpp
+  src/optimize_command.cpp)
+target_link_libraries(lcl PRIVATE lcl::lcl CLI11::CLI11)
+lcl_warnings(lcl)
+install(TARGETS lcl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,5 +1,6 @@
 lcl_add_module(core
   SOURCES
+    src/alignment.cpp
     src/factor.cpp
     src/key.cpp
     src/noise_model.cpp

@@ -1,1 +1,5 @@
-# populated by the factors module
+lcl_add_module(factors
+  SOURCES
+    src/between_factor.cpp
+    src/prior_factor.cpp
+  DEPENDS lcl::core)

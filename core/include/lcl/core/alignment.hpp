@@ -1,0 +1,19 @@
+#pragma once
+/// @file alignment.hpp
+/// Least-squares rigid alignment of corresponding point sets (Kabsch / Umeyama without scale):
+/// the `T_a_b` minimizing `sum_k w_k ||p_a[k] - T_a_b * p_b[k]||^2`. Used for SE3 trajectory
+/// alignment in eval and for SCR pose estimation from predicted scene coordinates.
+
+#include <vector>
+
+#include "lcl/core/se3.hpp"
+
+namespace lcl {
+
+/// Throws InvalidArgument if the sets differ in size, have fewer than 3 points, or the weights
+/// (optional, one per point, >= 0) do not match; NumericalError if the points are not finite.
+/// For degenerate (collinear) sets the rotation about the degenerate axis is arbitrary.
+SE3 alignRigid(const std::vector<Vector3>& p_a, const std::vector<Vector3>& p_b,
+               const std::vector<double>* weights = nullptr);
+
+}  // namespace lcl

@@ -1,0 +1,52 @@
+#include "lcl/core/alignment.hpp"
+
+#include <Eigen/SVD>
+#include <string>
+
+#include "lcl/core/exceptions.hpp"
+
+namespace lcl {
+
+SE3 alignRigid(const std::vector<Vector3>& p_a, const std::vector<Vector3>& p_b,
+               const std::vector<double>* weights) {
+  const std::size_t n = p_a.size();
+  if (n != p_b.size()) {
+    throw InvalidArgument("alignRigid: " + std::to_string(n) + " points against " +
+                          std::to_string(p_b.size()));
+  }
+  if (n < 3) throw InvalidArgument("alignRigid: needs at least 3 points, got " + std::to_string(n));
+  if (weights && weights->size() != n) {
+    throw InvalidArgument("alignRigid: " + std::to_string(weights->size()) + " weights for " +
+                          std::to_string(n) + " points");
+  }
+  const auto weight = [&](std::size_t k) { return weights ? (*weights)[k] : 1.0; };
+
+  double total = 0.0;
+  Vector3 mean_a = Vector3::Zero(), mean_b = Vector3::Zero();
+  for (std::size_t k = 0; k < n; ++k) {
+    const double w = weight(k);
+    if (!(w >= 0.0)) throw InvalidArgument("alignRigid: weight " + std::to_string(k) + " < 0");
+    total += w;
+    mean_a += w * p_a[k];
+    mean_b += w * p_b[k];
+  }
+  if (!(total > 0.0)) throw InvalidArgument("alignRigid: all weights are zero");
+  mean_a /= total;
+  mean_b /= total;
+  if (!mean_a.allFinite() || !mean_b.allFinite()) {
+    throw NumericalError("alignRigid: points are not finite");
+  }
+
+  // Cross-covariance H = sum w (b - mean_b)(a - mean_a)^T; R = V diag(1, 1, det) U^T.
+  Matrix3 H = Matrix3::Zero();
+  for (std::size_t k = 0; k < n; ++k) {
+    H += weight(k) * (p_b[k] - mean_b) * (p_a[k] - mean_a).transpose();
+  }
+  const Eigen::JacobiSVD<Matrix3> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Matrix3 D = Matrix3::Identity();
+  D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1.0 : 1.0;
+  const Matrix3 R_a_b = svd.matrixV() * D * svd.matrixU().transpose();
+  return SE3(SO3::fromMatrix(R_a_b), mean_a - R_a_b * mean_b);
+}
+
+}  // namespace lcl
