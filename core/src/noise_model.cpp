@@ -1,6 +1,7 @@
 #include "lcl/core/noise_model.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <cmath>
 #include <sstream>
 

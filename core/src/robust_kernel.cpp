@@ -28,9 +28,7 @@ double HuberKernel::weight(double d) const {
 }
 
 CauchyKernel::CauchyKernel(double k) : k_(checkedParameter(k, "cauchy")) {}
-double CauchyKernel::loss(double d) const {
-  return 0.5 * k_ * k_ * std::log1p(d * d / (k_ * k_));
-}
+double CauchyKernel::loss(double d) const { return 0.5 * k_ * k_ * std::log1p(d * d / (k_ * k_)); }
 double CauchyKernel::weight(double d) const { return 1.0 / (1.0 + d * d / (k_ * k_)); }
 
 GemanMcClureKernel::GemanMcClureKernel(double k) : k_(checkedParameter(k, "geman_mcclure")) {}

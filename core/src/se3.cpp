@@ -128,8 +128,7 @@ std::ostream& operator<<(std::ostream& os, const SO3& R) {
 
 std::ostream& operator<<(std::ostream& os, const SE3& T) {
   const Vector3& t = T.translation();
-  return os << "SE3(t=[" << t.x() << ", " << t.y() << ", " << t.z() << "], " << T.rotation()
-            << ")";
+  return os << "SE3(t=[" << t.x() << ", " << t.y() << ", " << t.z() << "], " << T.rotation() << ")";
 }
 
 }  // namespace lcl

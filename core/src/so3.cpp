@@ -36,8 +36,8 @@ SO3::SO3(const Eigen::Quaterniond& q) {
   const double n = q.norm();
   if (!std::isfinite(n) || n < 1e-12) {
     std::ostringstream msg;
-    msg << "SO3: quaternion (w=" << q.w() << ", x=" << q.x() << ", y=" << q.y()
-        << ", z=" << q.z() << ") is zero or not finite";
+    msg << "SO3: quaternion (w=" << q.w() << ", x=" << q.x() << ", y=" << q.y() << ", z=" << q.z()
+        << ") is zero or not finite";
     throw NumericalError(msg.str());
   }
   q_ = Eigen::Quaterniond(q.coeffs() / n);
@@ -115,9 +115,7 @@ Vector3 SO3::act(const Vector3& p, Matrix3* J_out_this, Matrix3* J_out_p) const 
   return R * p;
 }
 
-double SO3::angle() const {
-  return 2.0 * std::atan2(q_.vec().norm(), std::abs(q_.w()));
-}
+double SO3::angle() const { return 2.0 * std::atan2(q_.vec().norm(), std::abs(q_.w())); }
 
 Matrix3 SO3::hat(const Vector3& a) {
   Matrix3 A;
@@ -146,8 +144,6 @@ Matrix3 SO3::rightJacobianInverse(const Vector3& omega) {
   return Matrix3::Identity() + 0.5 * W + c * W * W;
 }
 
-bool SO3::isApprox(const SO3& other, double tol) const {
-  return between(other).angle() <= tol;
-}
+bool SO3::isApprox(const SO3& other, double tol) const { return between(other).angle() <= tol; }
 
 }  // namespace lcl

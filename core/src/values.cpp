@@ -53,8 +53,7 @@ bool isFinite(const Value& value) {
 }  // namespace
 
 int tangentDim(const Value& value) {
-  return std::visit([](const auto& x) { return Manifold<std::decay_t<decltype(x)>>::kDim; },
-                    value);
+  return std::visit([](const auto& x) { return Manifold<std::decay_t<decltype(x)>>::kDim; }, value);
 }
 
 const char* typeName(const Value& value) {
@@ -104,8 +103,8 @@ void Values::update(Key key, const Value& value) {
     throw KeyNotFound("Values::update: " + key.toString() + " has no value");
   }
   if (it->second.index() != value.index()) {
-    throw TypeMismatch("Values::update: " + key.toString() + " holds a " +
-                       typeName(it->second) + ", not a " + typeName(value));
+    throw TypeMismatch("Values::update: " + key.toString() + " holds a " + typeName(it->second) +
+                       ", not a " + typeName(value));
   }
   if (!isFinite(value)) {
     throw NumericalError("Values::update: value of " + key.toString() + " is not finite");
@@ -115,8 +114,7 @@ void Values::update(Key key, const Value& value) {
 
 void Values::insertOrAssign(Key key, const Value& value) {
   if (!isFinite(value)) {
-    throw NumericalError("Values::insertOrAssign: value of " + key.toString() +
-                         " is not finite");
+    throw NumericalError("Values::insertOrAssign: value of " + key.toString() + " is not finite");
   }
   values_.insert_or_assign(key, value);
 }

@@ -47,8 +47,7 @@ void UnaryFactor<D, T1>::linearize(const Values& values, LinearizedFactor& out) 
 }
 
 template <int D, class T1>
-VectorX UnaryFactor<D, T1>::unwhitenedError(const Values& values,
-                                            std::vector<MatrixX>* J) const {
+VectorX UnaryFactor<D, T1>::unwhitenedError(const Values& values, std::vector<MatrixX>* J) const {
   Jacobian1 J1;
   const Residual r = evaluateError(values.at<T1>(keys()[0]), J ? &J1 : nullptr);
   if (J) *J = {J1};
@@ -75,8 +74,7 @@ template <int D, class T1, class T2>
 void BinaryFactor<D, T1, T2>::linearize(const Values& values, LinearizedFactor& out) const {
   Jacobian1 J1;
   Jacobian2 J2;
-  const Residual r =
-      evaluateError(values.at<T1>(keys()[0]), values.at<T2>(keys()[1]), &J1, &J2);
+  const Residual r = evaluateError(values.at<T1>(keys()[0]), values.at<T2>(keys()[1]), &J1, &J2);
   Residual r_white;
   r_white.noalias() = sqrt_information_ * r;
   const double scale = noiseModel().robustScale(r_white.norm());

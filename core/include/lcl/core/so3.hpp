@@ -57,9 +57,7 @@ class SO3 {
   static Matrix3 rightJacobianInverse(const Vector3& omega);
   /// Left Jacobian: `Exp(w + d) ≈ Exp(Jl(w) d) Exp(w)`; Jl(w) = Jr(-w) = Jr(w)^T.
   static Matrix3 leftJacobian(const Vector3& omega) { return rightJacobian(-omega); }
-  static Matrix3 leftJacobianInverse(const Vector3& omega) {
-    return rightJacobianInverse(-omega);
-  }
+  static Matrix3 leftJacobianInverse(const Vector3& omega) { return rightJacobianInverse(-omega); }
 
   bool isApprox(const SO3& other, double tol = 1e-9) const;
 

@@ -1,0 +1,104 @@
+// alignRigid: exact recovery from noiseless points, weights, degenerate and bad inputs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "lcl/core/alignment.hpp"
+#include "lcl/core/exceptions.hpp"
+#include "lcl/testing/random_poses.hpp"
+
+namespace {
+
+using lcl::SE3;
+using lcl::Vector3;
+
+std::vector<Vector3> randomPoints(std::mt19937& rng, int n, double half_extent) {
+  std::vector<Vector3> points;
+  for (int k = 0; k < n; ++k) points.push_back(lcl::testing::randomVector<3>(rng, half_extent));
+  return points;
+}
+
+std::vector<Vector3> transformed(const SE3& T_a_b, const std::vector<Vector3>& p_b) {
+  std::vector<Vector3> p_a;
+  for (const Vector3& p : p_b) p_a.push_back(T_a_b * p);
+  return p_a;
+}
+
+TEST(AlignRigidTest, RecoversRandomTransformsExactly) {
+  std::mt19937 rng(17);
+  for (int trial = 0; trial < 100; ++trial) {
+    const SE3 T_a_b = lcl::testing::randomPose(rng, 100.0, 3.1);
+    const std::vector<Vector3> p_b = randomPoints(rng, 3 + trial % 20, 20.0);
+    const SE3 estimate = lcl::alignRigid(transformed(T_a_b, p_b), p_b);
+    EXPECT_TRUE(estimate.isApprox(T_a_b, 1e-9)) << estimate << " vs " << T_a_b;
+  }
+}
+
+TEST(AlignRigidTest, RecoversRotationsNearPi) {
+  std::mt19937 rng(2);
+  for (const auto& hard : lcl::testing::hardPoses()) {
+    const std::vector<Vector3> p_b = randomPoints(rng, 10, 5.0);
+    EXPECT_TRUE(lcl::alignRigid(transformed(hard.T, p_b), p_b).isApprox(hard.T, 1e-9)) << hard.name;
+  }
+}
+
+TEST(AlignRigidTest, ZeroWeightsIgnoreOutliers) {
+  std::mt19937 rng(4);
+  const SE3 T_a_b = lcl::testing::randomPose(rng, 10.0, 2.0);
+  const std::vector<Vector3> p_b = randomPoints(rng, 30, 10.0);
+  std::vector<Vector3> p_a = transformed(T_a_b, p_b);
+  std::vector<double> weights(p_b.size(), 2.5);
+  for (int k = 0; k < 5; ++k) {
+    p_a[k] += Vector3(50.0, -20.0, 7.0);
+    weights[k] = 0.0;
+  }
+  EXPECT_TRUE(lcl::alignRigid(p_a, p_b, &weights).isApprox(T_a_b, 1e-9));
+  EXPECT_FALSE(lcl::alignRigid(p_a, p_b).isApprox(T_a_b, 1e-3));  // unweighted is pulled off
+}
+
+TEST(AlignRigidTest, WeightedSolutionMinimizesWeightedCost) {
+  std::mt19937 rng(8);
+  const SE3 T_a_b = lcl::testing::randomPose(rng, 10.0, 2.0);
+  const std::vector<Vector3> p_b = randomPoints(rng, 40, 10.0);
+  std::vector<Vector3> p_a = transformed(T_a_b, p_b);
+  std::normal_distribution<double> noise(0.0, 0.1);
+  std::uniform_real_distribution<double> weight(0.1, 3.0);
+  std::vector<double> weights;
+  for (Vector3& p : p_a) {
+    p += Vector3(noise(rng), noise(rng), noise(rng));
+    weights.push_back(weight(rng));
+  }
+  const SE3 estimate = lcl::alignRigid(p_a, p_b, &weights);
+  const auto cost = [&](const SE3& T) {
+    double c = 0.0;
+    for (std::size_t k = 0; k < p_b.size(); ++k)
+      c += weights[k] * (p_a[k] - T * p_b[k]).squaredNorm();
+    return c;
+  };
+  const double best = cost(estimate);
+  for (int i = 0; i < 6; ++i) {
+    for (const double h : {1e-4, -1e-4}) {
+      EXPECT_GT(cost(estimate.retract(h * lcl::Vector6::Unit(i))), best);
+    }
+  }
+}
+
+TEST(AlignRigidTest, BadInputsThrow) {
+  const std::vector<Vector3> three = {Vector3(0, 0, 0), Vector3(1, 0, 0), Vector3(0, 1, 0)};
+  const std::vector<Vector3> two = {Vector3(0, 0, 0), Vector3(1, 0, 0)};
+  EXPECT_THROW(lcl::alignRigid(three, two), lcl::InvalidArgument);
+  EXPECT_THROW(lcl::alignRigid(two, two), lcl::InvalidArgument);
+  const std::vector<double> wrong_count = {1.0, 1.0};
+  EXPECT_THROW(lcl::alignRigid(three, three, &wrong_count), lcl::InvalidArgument);
+  const std::vector<double> negative = {1.0, -1.0, 1.0};
+  EXPECT_THROW(lcl::alignRigid(three, three, &negative), lcl::InvalidArgument);
+  const std::vector<double> zeros = {0.0, 0.0, 0.0};
+  EXPECT_THROW(lcl::alignRigid(three, three, &zeros), lcl::InvalidArgument);
+  std::vector<Vector3> with_nan = three;
+  with_nan[1].x() = NAN;
+  EXPECT_THROW(lcl::alignRigid(with_nan, three), lcl::NumericalError);
+  EXPECT_THROW(lcl::alignRigid(three, with_nan), lcl::NumericalError);
+}
+
+}  // namespace
