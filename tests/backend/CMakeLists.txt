@@ -1,1 +1,17 @@
 # tests of the backend module
+set(LCL_BACKEND_TEST_LIBS lcl::backend lcl::factors)
+if(TARGET lcl::testing)
+  list(APPEND LCL_BACKEND_TEST_LIBS lcl::testing)
+endif()
+lcl_add_test(lcl_backend_tests
+  SOURCES
+    batch_solver_test.cpp
+    chordal_initialization_test.cpp
+    marginals_test.cpp
+    solver_details_test.cpp
+  LIBS ${LCL_BACKEND_TEST_LIBS})
+lcl_add_test(lcl_incremental_tests
+  SOURCES
+    incremental_errors_test.cpp
+    incremental_smoother_test.cpp
+  LIBS lcl::backend lcl::factors)

@@ -1,0 +1,255 @@
+// Ceres adapter. Storage of a variable in Ceres ("ambient" layout):
+//   SE3: [qx qy qz qw tx ty tz] (Eigen's quaternion coefficient order, then translation);
+//   SO3: [qx qy qz qw];  VectorN: its N entries.
+// The manifold's Plus is lcl's retract, `T * Exp(delta)`. Its PlusJacobian is [I; 0]
+// (ambient x tangent) while every cost function reports [J_tangent | 0]: the product Ceres
+// forms, J_ambient * PlusJacobian, is then exactly lcl's tangent Jacobian, and Ceres never uses
+// the ambient Jacobian on its own. Robust kernels become a ceres::LossFunction on the squared
+// whitened norm s = d^2 with rho_ceres(s) = 2 rho(d), rho'(s) = w(d), rho''(s) = 0 (the IRLS
+// approximation, so Ceres' cost is exactly FactorGraph::error).
+
+#include "lcl/backend/ceres_solver.hpp"
+
+#include <ceres/ceres.h>
+
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "lcl/core/exceptions.hpp"
+#include "normal_equations.hpp"
+#include "solver_support.hpp"
+#include "sparse_cholesky.hpp"
+
+namespace lcl::backend {
+namespace {
+
+int ambientSize(const Value& value) {
+  if (std::holds_alternative<SE3>(value)) return 7;
+  if (std::holds_alternative<SO3>(value)) return 4;
+  return tangentDim(value);
+}
+
+void toAmbient(const Value& value, double* out) {
+  std::visit(
+      [out](const auto& v) {
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, SE3>) {
+          Eigen::Map<Eigen::Vector4d> q(out);
+          Eigen::Map<Vector3> t(out + 4);
+          q = v.quaternion().coeffs();
+          t = v.translation();
+        } else if constexpr (std::is_same_v<T, SO3>) {
+          Eigen::Map<Eigen::Vector4d> q(out);
+          q = v.quaternion().coeffs();
+        } else {
+          Eigen::Map<T> x(out);
+          x = v;
+        }
+      },
+      value);
+}
+
+/// The value of the same type as `like` stored at `x`.
+Value fromAmbient(const Value& like, const double* x) {
+  return std::visit(
+      [x](const auto& v) -> Value {
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, SE3>) {
+          return SE3(Eigen::Quaterniond(x[3], x[0], x[1], x[2]), Vector3(x[4], x[5], x[6]));
+        } else if constexpr (std::is_same_v<T, SO3>) {
+          return SO3(Eigen::Quaterniond(x[3], x[0], x[1], x[2]));
+        } else {
+          return T(Eigen::Map<const T>(x));
+        }
+      },
+      like);
+}
+
+/// `x ⊕ delta` with lcl's retract for the type of `prototype` (see the file comment).
+class ValueManifold final : public ceres::Manifold {
+ public:
+  explicit ValueManifold(Value prototype)
+      : prototype_(std::move(prototype)),
+        ambient_(ambientSize(prototype_)),
+        tangent_(tangentDim(prototype_)) {}
+  int AmbientSize() const override { return ambient_; }
+  int TangentSize() const override { return tangent_; }
+  bool Plus(const double* x, const double* delta, double* x_plus_delta) const override {
+    const Value moved =
+        retract(fromAmbient(prototype_, x), Eigen::Map<const VectorX>(delta, tangent_));
+    toAmbient(moved, x_plus_delta);
+    return true;
+  }
+  bool PlusJacobian(const double*, double* jacobian) const override {
+    selector(jacobian, ambient_, tangent_);
+    return true;
+  }
+  bool Minus(const double* y, const double* x, double* y_minus_x) const override {
+    const VectorX d = localCoordinates(fromAmbient(prototype_, x), fromAmbient(prototype_, y));
+    Eigen::Map<VectorX>(y_minus_x, tangent_) = d;
+    return true;
+  }
+  bool MinusJacobian(const double*, double* jacobian) const override {
+    selector(jacobian, tangent_, ambient_);
+    return true;
+  }
+
+ private:
+  /// Row-major rows x cols matrix with ones on the leading diagonal.
+  static void selector(double* out, int rows, int cols) {
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(out, rows,
+                                                                                       cols)
+        .setIdentity();
+  }
+
+  Value prototype_;
+  int ambient_;
+  int tangent_;
+};
+
+/// Ceres loss for an lcl kernel on the squared whitened norm.
+class KernelLoss final : public ceres::LossFunction {
+ public:
+  explicit KernelLoss(RobustKernelPtr kernel) : kernel_(std::move(kernel)) {}
+  void Evaluate(double s, double rho[3]) const override {
+    const double d = std::sqrt(s);
+    rho[0] = 2.0 * kernel_->loss(d);
+    rho[1] = kernel_->weight(d);
+    rho[2] = 0.0;
+  }
+
+ private:
+  RobustKernelPtr kernel_;
+};
+
+/// Residual and Jacobians of one lcl factor. A NoiseModelFactor reports its whitened residual
+/// (its kernel goes to a KernelLoss); any other factor its linearize() output.
+class FactorCost final : public ceres::CostFunction {
+ public:
+  FactorCost(FactorPtr factor, const Values& initial) : factor_(std::move(factor)) {
+    noise_factor_ = dynamic_cast<const NoiseModelFactor*>(factor_.get());
+    set_num_residuals(factor_->dim());
+    for (Key key : factor_->keys()) {
+      const Value& value = initial.valueAt(key);
+      mutable_parameter_block_sizes()->push_back(ambientSize(value));
+      local_.insert(key, value);
+    }
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const KeyVector& keys = factor_->keys();
+    for (std::size_t k = 0; k < keys.size(); ++k) {
+      local_.update(keys[k], fromAmbient(local_.valueAt(keys[k]), parameters[k]));
+    }
+    if (noise_factor_) {
+      const MatrixX& R = noise_factor_->noiseModel().sqrtInformation();
+      lin_.residual =
+          R * noise_factor_->unwhitenedError(local_, jacobians ? &lin_.jacobians : nullptr);
+      for (MatrixX& J : lin_.jacobians) J = R * J;
+    } else {
+      factor_->linearize(local_, lin_);
+    }
+    Eigen::Map<VectorX>(residuals, num_residuals()) = lin_.residual;
+    if (!lin_.residual.allFinite()) return false;
+    if (!jacobians) return true;
+    for (std::size_t k = 0; k < keys.size(); ++k) {
+      if (!jacobians[k]) continue;
+      const MatrixX& J = lin_.jacobians[k];
+      const int ambient = parameter_block_sizes()[k];
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> out(
+          jacobians[k], num_residuals(), ambient);
+      out.setZero();
+      out.leftCols(J.cols()) = J;
+    }
+    return true;
+  }
+
+ private:
+  FactorPtr factor_;
+  const NoiseModelFactor* noise_factor_ = nullptr;
+  mutable Values local_;
+  mutable LinearizedFactor lin_;
+};
+
+Termination terminationOf(ceres::TerminationType type) {
+  switch (type) {
+    case ceres::CONVERGENCE:
+      return Termination::kConverged;
+    case ceres::NO_CONVERGENCE:
+      return Termination::kMaxIterations;
+    default:
+      return Termination::kFailed;
+  }
+}
+
+}  // namespace
+
+OptimizationResult optimizeCeres(const FactorGraph& graph, const Values& initial,
+                                 const CeresParams& params) {
+  params.validate();
+  const internal::Stopwatch stopwatch;
+  // The same checks as the lcl solvers (keys, unconstrained variables, missing prior).
+  {
+    internal::CholmodCommon common;
+    internal::NormalEquations system(graph, initial, common);
+    if (system.dim() > 0) {
+      internal::SparseCholesky cholesky(common);
+      cholesky.analyze(system.hessian());
+      system.linearize(initial);
+      const int failed_column = cholesky.factorize(system.hessian());
+      if (failed_column >= 0) internal::throwIndeterminant(system, failed_column);
+    }
+  }
+
+  const KeyVector keys = initial.keys();
+  std::vector<std::vector<double>> storage(keys.size());
+  std::unordered_map<Key, double*> block_of_key;
+  ceres::Problem problem;
+  for (std::size_t v = 0; v < keys.size(); ++v) {
+    const Value& value = initial.valueAt(keys[v]);
+    storage[v].resize(ambientSize(value));
+    toAmbient(value, storage[v].data());
+    block_of_key[keys[v]] = storage[v].data();
+    problem.AddParameterBlock(storage[v].data(), ambientSize(value), new ValueManifold(value));
+  }
+  for (const FactorPtr& factor : graph.factors()) {
+    std::vector<double*> blocks;
+    for (Key key : factor->keys()) blocks.push_back(block_of_key.at(key));
+    const auto* noise_factor = dynamic_cast<const NoiseModelFactor*>(factor.get());
+    ceres::LossFunction* loss = nullptr;
+    if (noise_factor && noise_factor->noiseModel().isRobust()) {
+      loss = new KernelLoss(noise_factor->noiseModel().kernel());
+    }
+    problem.AddResidualBlock(new FactorCost(factor, initial), loss, blocks);
+  }
+
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+  options.max_num_iterations = params.max_iterations;
+  options.function_tolerance = params.function_tolerance;
+  options.gradient_tolerance = params.gradient_tolerance;
+  options.parameter_tolerance = params.parameter_tolerance;
+  options.num_threads = params.num_threads;
+  options.logging_type = ceres::SILENT;
+  options.minimizer_progress_to_stdout = false;
+  ceres::Solver::Summary ceres_summary;
+  ceres::Solve(options, &problem, &ceres_summary);
+
+  OptimizationResult result{initial, {}};
+  for (std::size_t v = 0; v < keys.size(); ++v) {
+    result.values.update(keys[v], fromAmbient(initial.valueAt(keys[v]), storage[v].data()));
+  }
+  Summary& summary = result.summary;
+  summary.iterations = ceres_summary.num_successful_steps + ceres_summary.num_unsuccessful_steps;
+  summary.initial_error = internal::checkedError(graph, initial);
+  summary.final_error = internal::checkedError(graph, result.values);
+  summary.termination = terminationOf(ceres_summary.termination_type);
+  summary.message = ceres_summary.message;
+  summary.solve_time_s = stopwatch.seconds();
+  return result;
+}
+
+}  // namespace lcl::backend

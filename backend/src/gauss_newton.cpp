@@ -1,0 +1,66 @@
+#include "lcl/backend/gauss_newton.hpp"
+
+#include <utility>
+
+#include "normal_equations.hpp"
+#include "solver_support.hpp"
+#include "sparse_cholesky.hpp"
+
+namespace lcl::backend {
+
+OptimizationResult optimizeGaussNewton(const FactorGraph& graph, const Values& initial,
+                                       const GaussNewtonParams& params) {
+  params.validate();
+  const internal::Stopwatch stopwatch;
+  internal::CholmodCommon common;
+  internal::NormalEquations system(graph, initial, common);
+  OptimizationResult result{initial, {}};
+  Summary& summary = result.summary;
+  double error = internal::checkedError(graph, result.values);
+  summary.initial_error = error;
+  summary.final_error = error;
+  if (system.dim() == 0) {
+    summary.termination = Termination::kConverged;
+    summary.message = "no variables";
+    return result;
+  }
+
+  internal::SparseCholesky cholesky(common);
+  cholesky.analyze(system.hessian());
+  Values candidate = initial;
+  VectorX rhs, dx;
+  summary.termination = Termination::kMaxIterations;
+  summary.message = "reached max_iterations";
+  while (summary.iterations < params.max_iterations) {
+    // 1. Linearize and factorize the undamped normal equations.
+    system.linearize(result.values);
+    const int failed_column = cholesky.factorize(system.hessian());
+    if (failed_column >= 0) internal::throwIndeterminant(system, failed_column);
+    // 2. Solve H dx = -g and take the full step.
+    rhs = -system.gradient();
+    cholesky.solve(rhs, dx);
+    system.retract(result.values, dx, candidate);
+    const double new_error = internal::checkedError(graph, candidate);
+    ++summary.iterations;
+    // 3. Stop on convergence; an increase keeps the previous values.
+    if (new_error > error) {
+      summary.termination = Termination::kNoDecrease;
+      summary.message = "the Gauss-Newton step increased the error";
+      break;
+    }
+    std::swap(result.values, candidate);
+    const bool converged = internal::hasConverged(error, new_error, params.relative_error_tol,
+                                                  params.absolute_error_tol);
+    error = new_error;
+    if (converged) {
+      summary.termination = Termination::kConverged;
+      summary.message = "error decrease below tolerance";
+      break;
+    }
+  }
+  summary.final_error = error;
+  summary.solve_time_s = stopwatch.seconds();
+  return result;
+}
+
+}  // namespace lcl::backend

@@ -1,0 +1,96 @@
+#include "lcl/backend/levenberg_marquardt.hpp"
+
+#include <algorithm>
+#include <string>
+#include <utility>
+
+#include "normal_equations.hpp"
+#include "solver_support.hpp"
+#include "sparse_cholesky.hpp"
+
+namespace lcl::backend {
+
+OptimizationResult optimizeLevenbergMarquardt(const FactorGraph& graph, const Values& initial,
+                                              const LevenbergMarquardtParams& params) {
+  params.validate();
+  const internal::Stopwatch stopwatch;
+  internal::CholmodCommon common;
+  internal::NormalEquations system(graph, initial, common);
+  OptimizationResult result{initial, {}};
+  Summary& summary = result.summary;
+  double error = internal::checkedError(graph, result.values);
+  summary.initial_error = error;
+  summary.final_error = error;
+  if (system.dim() == 0) {
+    summary.termination = Termination::kConverged;
+    summary.message = "no variables";
+    return result;
+  }
+
+  // 1. Symbolic analysis once; the undamped system must be positive definite (else damping
+  //    would hide a missing prior).
+  internal::SparseCholesky cholesky(common);
+  cholesky.analyze(system.hessian());
+  system.linearize(result.values);
+  const int failed_column = cholesky.factorize(system.hessian());
+  if (failed_column >= 0) internal::throwIndeterminant(system, failed_column);
+
+  int factorizations = 1;
+  const bool diagonal = params.damping == Damping::kDiagonal;
+  double lambda = params.lambda_initial;
+  Values candidate = initial;
+  VectorX rhs, dx;
+  summary.termination = Termination::kMaxIterations;
+  summary.message = "reached max_iterations";
+  while (summary.iterations < params.max_iterations) {
+    if (summary.iterations > 0) system.linearize(result.values);
+    rhs = -system.gradient();
+    ++summary.iterations;
+    // 2. Raise lambda until a step lowers the true objective. The first trial of the first
+    //    iteration is the Gauss-Newton step of the check factorization (lambda = 0).
+    double new_error = error;
+    bool accepted = false;
+    bool undamped_trial = summary.iterations == 1;
+    while (!accepted) {
+      if (!undamped_trial) {
+        system.damp(lambda, diagonal);
+        ++factorizations;
+      }
+      if (undamped_trial || cholesky.factorize(system.hessian()) < 0) {
+        cholesky.solve(rhs, dx);
+        system.retract(result.values, dx, candidate);
+        new_error = internal::checkedError(graph, candidate);
+        accepted = new_error < error;
+      }
+      if (undamped_trial) {
+        undamped_trial = false;
+      } else if (accepted) {
+        lambda = std::max(lambda / params.lambda_factor, params.lambda_min);
+      } else if (lambda * params.lambda_factor > params.lambda_max) {
+        break;
+      } else {
+        lambda *= params.lambda_factor;
+      }
+    }
+    if (!accepted) {
+      summary.termination = Termination::kNoDecrease;
+      summary.message = "no step decreased the error up to lambda_max";
+      break;
+    }
+    std::swap(result.values, candidate);
+    const bool converged = internal::hasConverged(error, new_error, params.relative_error_tol,
+                                                  params.absolute_error_tol);
+    error = new_error;
+    if (converged) {
+      summary.termination = Termination::kConverged;
+      summary.message = "error decrease below tolerance";
+      break;
+    }
+  }
+  summary.final_error = error;
+  summary.message += " (" + std::to_string(factorizations) + " factorizations)";
+  summary.solve_time_s = stopwatch.seconds();
+  return result;
+}
+
+}  // namespace lcl::backend

@@ -1,0 +1,131 @@
+// Behaviour specific to one solver: LM from a poor start, parameters, non-finite residuals,
+// the real sphere2500 benchmark against GTSAM's optimum.
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "lcl/core/exceptions.hpp"
+#include "solver_kinds.hpp"
+#include "test_graphs.hpp"
+
+namespace lcl::backend::test {
+namespace {
+
+using symbols::X;
+
+TEST(LevenbergMarquardt, ConvergesFromAPoorStart) {
+  const TestProblem p = noisyLoop(16, 0.01);
+  // Every pose but the anchor kicked by about 0.5 rad and 2 m: metres from the optimum.
+  std::mt19937 rng(11);
+  Values poor;
+  for (Key key : p.initial.keys()) {
+    const SE3& T = p.initial.at<SE3>(key);
+    poor.insert(key, key == X(0) ? T : T.retract(randomTangent(rng, 0.3, 1.2)));
+  }
+  const OptimizationResult from_odometry = optimizeLevenbergMarquardt(p.graph, p.initial);
+  const OptimizationResult from_poor = optimizeLevenbergMarquardt(p.graph, poor);
+  EXPECT_EQ(from_poor.summary.termination, Termination::kConverged) << from_poor.summary.message;
+  EXPECT_NEAR(from_poor.summary.final_error, from_odometry.summary.final_error,
+              1e-4 * from_odometry.summary.final_error);
+  for (Key key : p.initial.keys()) {
+    EXPECT_LT(
+        from_odometry.values.at<SE3>(key).localCoordinates(from_poor.values.at<SE3>(key)).norm(),
+        1e-3)
+        << key;
+  }
+}
+
+TEST(LevenbergMarquardt, BothDampingsReachTheSameOptimum) {
+  const TestProblem p = grid(4, 4, 2, 0.02);
+  LevenbergMarquardtParams diagonal, identity;
+  identity.damping = Damping::kIdentity;
+  const double e_diagonal =
+      optimizeLevenbergMarquardt(p.graph, p.initial, diagonal).summary.final_error;
+  const double e_identity =
+      optimizeLevenbergMarquardt(p.graph, p.initial, identity).summary.final_error;
+  EXPECT_NEAR(e_diagonal, e_identity, 1e-4 * e_identity);
+}
+
+TEST(GaussNewton, ReportsIterationsAndTime) {
+  const TestProblem p = noisyLoop(10, 0.02);
+  const OptimizationResult result = optimizeGaussNewton(p.graph, p.initial);
+  EXPECT_GE(result.summary.iterations, 2);
+  EXPECT_LE(result.summary.iterations, 10);
+  EXPECT_GT(result.summary.solve_time_s, 0.0);
+  EXPECT_EQ(result.values.size(), p.initial.size());
+}
+
+/// A prior whose residual is not finite: a real factor, as a corrupted measurement would be.
+class NanPrior final : public UnaryFactor<6, SE3> {
+ public:
+  explicit NanPrior(Key key) : UnaryFactor(key, NoiseModel::Isotropic(6, 1.0)) {}
+  Residual evaluateError(const SE3&, Jacobian1* J) const override {
+    if (J) J->setIdentity();
+    return Residual::Constant(std::numeric_limits<double>::quiet_NaN());
+  }
+};
+
+TEST(BatchSolvers, NonFiniteResidualThrowsNamingTheFactorKeys) {
+  TestProblem p = noisyLoop(6, 0.02);
+  p.graph.emplace<NanPrior>(X(4));
+  for (SolverKind kind :
+       {SolverKind::kGaussNewton, SolverKind::kLevenbergMarquardt, SolverKind::kCeres}) {
+    try {
+      solve(kind, p.graph, p.initial);
+      ADD_FAILURE() << nameOf(kind) << ": expected NumericalError";
+    } catch (const NumericalError& e) {
+      EXPECT_NE(std::string(e.what()).find("x4"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(BatchSolvers, ParamsValidate) {
+  GaussNewtonParams gn;
+  gn.max_iterations = 0;
+  EXPECT_THROW(gn.validate(), InvalidArgument);
+  LevenbergMarquardtParams lm;
+  lm.lambda_factor = 1.0;
+  EXPECT_THROW(lm.validate(), InvalidArgument);
+  lm = {};
+  lm.lambda_initial = 1e20;
+  EXPECT_THROW(lm.validate(), InvalidArgument);
+  CeresParams ceres;
+  ceres.num_threads = 0;
+  EXPECT_THROW(ceres.validate(), InvalidArgument);
+  EXPECT_NO_THROW(GaussNewtonParams{}.validate());
+  EXPECT_NO_THROW(LevenbergMarquardtParams{}.validate());
+  EXPECT_NO_THROW(CeresParams{}.validate());
+}
+
+TEST(BatchSolvers, TerminationNames) {
+  EXPECT_STREQ(toString(Termination::kConverged), "converged");
+  EXPECT_STREQ(toString(Termination::kMaxIterations), "max_iterations");
+  EXPECT_STREQ(toString(Termination::kNoDecrease), "no_decrease");
+  EXPECT_STREQ(toString(Termination::kFailed), "failed");
+}
+
+TEST(FactorGraph, KeysAndErrorAndNullFactor) {
+  const TestProblem p = noisyLoop(5, 0.02);
+  EXPECT_EQ(p.graph.keys(), p.initial.keys());
+  EXPECT_EQ(p.graph.size(), 6u);  // prior + 4 odometry + loop closure
+  double sum = 0.0;
+  for (const FactorPtr& f : p.graph.factors()) sum += f->error(p.initial);
+  EXPECT_DOUBLE_EQ(p.graph.error(p.initial), sum);
+  FactorGraph graph;
+  EXPECT_THROW(graph.add(nullptr), InvalidArgument);
+  EXPECT_TRUE(graph.empty());
+}
+
+TEST(LevenbergMarquardt, Sphere2500ReachesGtsamOptimum) {
+  TestProblem p;
+  const std::string path = std::string(LCL_BUNDLED_DATA_DIR) + "/posegraph/sphere2500.g2o";
+  if (!readG2o(path, p)) GTEST_SKIP() << path << " is missing";
+  const OptimizationResult result = optimizeLevenbergMarquardt(p.graph, p.initial);
+  // GTSAM 4 LM from the same odometry guess and anchor reaches 675.7425.
+  EXPECT_LE(result.summary.final_error, 675.7425 * (1.0 + 1e-4));
+  EXPECT_EQ(result.summary.termination, Termination::kConverged) << result.summary.message;
+}
+
+}  // namespace
+}  // namespace lcl::backend::test
