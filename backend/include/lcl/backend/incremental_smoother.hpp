@@ -1,0 +1,156 @@
+#pragma once
+/// @file incremental_smoother.hpp
+/// An iSAM2-like incremental smoother over a nonlinear factor graph.
+///
+/// Contract:
+/// - `update(new_factors, new_values, factors_to_remove)` adds variables (with their initial
+///   values), adds and removes factors, and brings the estimate up to date. Every argument is
+///   validated before any state changes; on any exception (typed `lcl::` errors for bad input,
+///   `IndeterminantSystem` when the linear system is singular, e.g. a variable left without a
+///   constraint) the smoother is left exactly as before the call.
+/// - The linear system is the Gauss-Newton normal equations `H delta = b` at the linearization
+///   point `theta`, with `H = sum J^T J` over the whitened factor Jacobians (factor.hpp). It is
+///   kept factored as `H = L L^T` in 6x6 blocks (one block column per variable, in an ordering
+///   that keeps the newest variables last). An update recomputes only the block columns that are
+///   ancestors, in the elimination tree, of the variables whose rows of `H` changed; untouched
+///   columns keep their numbers. See docs/math/incremental_smoother.md.
+/// - Fluid relinearization: every `relinearize_skip` updates, a variable whose current `delta`
+///   has an entry above `relinearize_threshold` moves its linearization point to `theta ⊕ delta`
+///   and its factors are relinearized.
+/// - Partial back-substitution: `delta` is recomputed from the root down, and only below the
+///   variables whose `delta` changed by more than `wildfire_threshold`.
+/// - The estimate is `theta ⊕ delta` (right perturbation, conventions.hpp).
+///
+/// Variables may be SE3, SO3 or vectors of 1, 2, 3 or 6 entries (at most 6 tangent entries).
+/// The class is not thread-safe; const methods may be called concurrently with each other.
+
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+#include "lcl/core/factor.hpp"
+#include "lcl/core/values.hpp"
+
+namespace lcl::backend {
+
+/// Index of a factor inside one IncrementalSmoother, returned by `update()`; never reused.
+using FactorId = std::size_t;
+
+struct IncrementalSmootherParams {
+  /// A variable whose delta has an entry (rad for rotations, m for translations) larger than
+  /// this is relinearized. Must be > 0.
+  double relinearize_threshold = 0.1;
+  /// Check for relinearization every k-th update (k >= 1).
+  int relinearize_skip = 1;
+  /// Partial back-substitution stops below variables whose delta changed by at most this
+  /// (max abs entry, rad / m). 0 recomputes every delta that depends on a changed one. >= 0.
+  double wildfire_threshold = 1e-3;
+
+  /// Ordering of the variables in the factorization.
+  enum class Reordering {
+    /// Constrained minimum degree (SuiteSparse CSYMAMD) with the newest variables forced last,
+    /// recomputed (and the factor rebuilt) when the fill grows by `fill_growth_for_reorder`.
+    kConstrainedColamd,
+    /// Insertion order, never changed: newest last. Optimal for chains with few loops.
+    kNatural,
+  };
+  Reordering reordering = Reordering::kConstrainedColamd;
+  /// Reorder when the number of nonzero blocks of L per block of H has grown by this factor
+  /// since the last ordering (> 1).
+  double fill_growth_for_reorder = 1.5;
+
+  /// Throws lcl::InvalidArgument naming the field and its value.
+  void validate() const;
+};
+
+/// What one `update()` did.
+struct UpdateResult {
+  /// Ids of the factors added, in the order of `new_factors`.
+  std::vector<FactorId> new_factor_ids;
+  /// Variables whose linearization point moved in this update.
+  std::size_t variables_relinearized = 0;
+  /// Block columns of L recomputed in this update.
+  std::size_t variables_reeliminated = 0;
+  /// Whether the ordering was recomputed (and the whole factor rebuilt).
+  bool reordered = false;
+  /// Wall time of the update (s).
+  double time_s = 0;
+};
+
+class IncrementalSmoother {
+ public:
+  explicit IncrementalSmoother(IncrementalSmootherParams params = {});
+  ~IncrementalSmoother();
+  IncrementalSmoother(IncrementalSmoother&&) noexcept;
+  IncrementalSmoother& operator=(IncrementalSmoother&&) noexcept;
+  IncrementalSmoother(const IncrementalSmoother&) = delete;
+  IncrementalSmoother& operator=(const IncrementalSmoother&) = delete;
+
+  /// Adds `new_values` (keys not yet in the smoother), adds `new_factors` (every key known
+  /// after this call) and removes `factors_to_remove` (ids returned earlier, not removed yet).
+  /// Throws DuplicateKey, KeyNotFound, InvalidArgument (unknown or repeated factor id, null
+  /// factor, a key repeated in one factor, a variable of more than 6 tangent entries),
+  /// NumericalError (a non-finite value, residual or Jacobian), IndeterminantSystem (a
+  /// singular system, message names the variable); the state is then unchanged.
+  UpdateResult update(const std::vector<FactorPtr>& new_factors, const Values& new_values,
+                      const std::vector<FactorId>& factors_to_remove = {});
+
+  /// The current estimate `theta ⊕ delta` of every variable.
+  Values estimate() const;
+  /// The current estimate of `key` as a T; throws KeyNotFound / TypeMismatch.
+  template <class T>
+  T estimate(Key key) const {
+    const Value value = estimateValue(key);
+    const T* typed = std::get_if<T>(&value);
+    if (!typed) throwTypeMismatch(key);
+    return *typed;
+  }
+  /// The current estimate of `key` whatever its type; throws KeyNotFound.
+  Value estimateValue(Key key) const;
+
+  /// Marginal covariance of `key` in its tangent (SE3: [omega; v], rad / m) under the current
+  /// linearization: the block of `H^-1`. Cost is proportional to the path from the variable to
+  /// the root of the elimination tree: one 6x6 inverse for the newest variable. Throws
+  /// KeyNotFound.
+  MatrixX marginalCovariance(Key key) const;
+
+  std::size_t numVariables() const;
+  /// Factors currently in the smoother (added and not removed).
+  std::size_t numFactors() const;
+  /// Objective at the current estimate: `sum of factor errors`, same as FactorGraph::error.
+  double error() const;
+  /// The factor with id `id`; throws InvalidArgument if unknown or removed.
+  const FactorPtr& factor(FactorId id) const;
+  /// Nonzero 6x6 blocks in L (memory and cost indicator).
+  std::size_t numFactorBlocks() const;
+
+  const IncrementalSmootherParams& params() const;
+
+  /// Opaque implementation, defined in backend/src/incremental_state.hpp.
+  struct State;
+
+ private:
+  [[noreturn]] static void throwTypeMismatch(Key key);
+
+  std::unique_ptr<State> state_;
+};
+
+/// Result of replaying a graph one vertex at a time.
+struct ReplayResult {
+  Values values;                  ///< final estimate
+  double total_time_s = 0;        ///< sum of update times (s)
+  std::vector<double> update_ms;  ///< time of each update (ms)
+  double final_error = 0;         ///< objective at `values`
+};
+
+/// Replays a pose graph the way iSAM2 benchmarks do: vertices in increasing key order, one
+/// update() per vertex with every factor whose keys are all known by then; `anchor_factors`
+/// (e.g. a prior on the first vertex) go in with the first vertex they can. A new vertex starts
+/// at `estimate(ref) * initial(ref)^-1 * initial(new)` for its newest already-known neighbour
+/// `ref` (the chained odometry when `initial` is chained odometry), or at `initial(new)` when it
+/// has none or is not SE3. Throws what update() throws.
+ReplayResult replayIncrementally(const std::vector<FactorPtr>& factors, const Values& initial,
+                                 const std::vector<FactorPtr>& anchor_factors,
+                                 const IncrementalSmootherParams& params = {});
+
+}  // namespace lcl::backend

@@ -1,0 +1,98 @@
+// Reordering of IncrementalSmoother: constrained minimum degree (CSYMAMD) on the block pattern
+// of H with the newest variable forced last, then a full rebuild of H, L, y and delta.
+#include <ccolamd.h>
+
+#include <cstdlib>
+#include <utility>
+
+#include "incremental_state.hpp"
+#include "lcl/core/exceptions.hpp"
+
+namespace lcl::backend {
+namespace {
+
+/// New-to-old permutation of the positions, or empty if CSYMAMD failed.
+std::vector<int> constrainedOrdering(const std::vector<VarNode>& nodes) {
+  const int n = static_cast<int>(nodes.size());
+  std::vector<int> count(n + 1, 0);
+  for (int j = 0; j < n; ++j) {
+    for (int i : nodes[j].H_rows) {
+      ++count[i];
+      ++count[j];
+    }
+  }
+  std::vector<int> p(n + 1, 0);
+  for (int j = 0; j < n; ++j) p[j + 1] = p[j] + count[j];
+  std::vector<int> A(static_cast<std::size_t>(p[n]));
+  std::vector<int> next(p.begin(), p.end() - 1);
+  for (int j = 0; j < n; ++j) {
+    for (int i : nodes[j].H_rows) {
+      A[next[j]++] = i;
+      A[next[i]++] = j;
+    }
+  }
+  std::vector<int> cmember(n, 0);
+  cmember[n - 1] = 1;  // the newest variable is eliminated last
+  std::vector<int> perm(n + 1);
+  int stats[CCOLAMD_STATS];
+  if (!csymamd(n, A.data(), p.data(), perm.data(), nullptr, stats, &std::calloc, &std::free,
+               cmember.data(), 0)) {
+    return {};
+  }
+  perm.resize(n);
+  return perm;
+}
+
+}  // namespace
+
+bool IncrementalSmoother::State::reorder() {
+  if (nodes.size() < 2) return false;
+  const std::vector<int> perm = constrainedOrdering(nodes);
+  if (perm.empty()) return false;
+  const int n = static_cast<int>(nodes.size());
+  std::vector<int> new_position(n);
+  for (int p = 0; p < n; ++p) new_position[perm[p]] = p;
+
+  std::vector<VarNode> fresh(n);
+  for (int p = 0; p < n; ++p) {
+    const VarNode& old = nodes[perm[p]];
+    VarNode& node = fresh[p];
+    node.key = old.key;
+    node.dim = old.dim;
+    node.theta = old.theta;
+    node.delta = old.delta;
+    node.factors = old.factors;
+    for (int e = node.dim; e < 6; ++e) node.H_diag(e, e) = 1.0;
+  }
+  std::vector<VarNode> old_nodes = std::exchange(nodes, std::move(fresh));
+  std::vector<int> old_factor_positions = factor_positions;
+  const std::vector<int> old_candidates = std::exchange(candidates, {});
+  const std::size_t old_H = num_H_blocks, old_L = num_L_blocks;
+  for (int& p : factor_positions) p = new_position[p];
+  for (int p = 0; p < n; ++p) position[nodes[p].key] = p;
+  num_H_blocks = num_L_blocks = static_cast<std::size_t>(n);
+  journaling = false;
+  ++stamp;
+  seeds.clear();
+  try {
+    for (FactorId id = 0; id < factors.size(); ++id) {
+      if (factors[id].factor) accumulateFactor(id, +1.0);
+    }
+    for (int p = 0; p < n; ++p) addSeed(p);
+    refactor();
+  } catch (const Error&) {
+    nodes = std::move(old_nodes);
+    factor_positions = std::move(old_factor_positions);
+    candidates = old_candidates;
+    for (int p = 0; p < n; ++p) position[nodes[p].key] = p;
+    num_H_blocks = old_H;
+    num_L_blocks = old_L;
+    for (int& slot : slot_of_row) slot = -1;
+    return false;
+  }
+  backSubstitute({}, true);
+  fill_at_last_order = static_cast<double>(num_L_blocks) / static_cast<double>(num_H_blocks);
+  return true;
+}
+
+}  // namespace lcl::backend

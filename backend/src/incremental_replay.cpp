@@ -1,0 +1,71 @@
+// replayIncrementally: one IncrementalSmoother::update per vertex, in key order.
+#include <algorithm>
+#include <unordered_map>
+
+#include "lcl/backend/incremental_smoother.hpp"
+
+namespace lcl::backend {
+
+ReplayResult replayIncrementally(const std::vector<FactorPtr>& factors, const Values& initial,
+                                 const std::vector<FactorPtr>& anchor_factors,
+                                 const IncrementalSmootherParams& params) {
+  const KeyVector keys = initial.keys();
+  std::unordered_map<Key, std::size_t> rank;
+  for (std::size_t r = 0; r < keys.size(); ++r) rank.emplace(keys[r], r);
+  // A factor goes in with its newest vertex; factors on unknown keys go in with the first
+  // vertex, where update() rejects them by name.
+  std::vector<std::vector<FactorPtr>> due(std::max<std::size_t>(keys.size(), 1));
+  auto schedule = [&](const FactorPtr& factor) {
+    std::size_t newest = 0;
+    for (Key key : factor->keys()) {
+      const auto it = rank.find(key);
+      if (it == rank.end()) {
+        newest = 0;
+        break;
+      }
+      newest = std::max(newest, it->second);
+    }
+    due[newest].push_back(factor);
+  };
+  for (const FactorPtr& factor : anchor_factors) schedule(factor);
+  for (const FactorPtr& factor : factors) schedule(factor);
+
+  IncrementalSmoother smoother(params);
+  ReplayResult result;
+  result.update_ms.reserve(keys.size());
+  for (std::size_t r = 0; r < keys.size(); ++r) {
+    const Key key = keys[r];
+    // Newest known neighbour through one of the due factors.
+    Key ref = key;
+    std::size_t ref_rank = 0;
+    bool has_ref = false;
+    for (const FactorPtr& factor : due[r]) {
+      for (Key other : factor->keys()) {
+        const auto it = rank.find(other);
+        if (other == key || it == rank.end() || it->second >= r) continue;
+        if (!has_ref || it->second > ref_rank) {
+          ref = other;
+          ref_rank = it->second;
+          has_ref = true;
+        }
+      }
+    }
+    Values new_values;
+    const Value& guess = initial.valueAt(key);
+    if (has_ref && std::holds_alternative<SE3>(guess) &&
+        std::holds_alternative<SE3>(initial.valueAt(ref))) {
+      const SE3 T_ref_new = initial.at<SE3>(ref).between(std::get<SE3>(guess));
+      new_values.insert(key, smoother.estimate<SE3>(ref) * T_ref_new);
+    } else {
+      new_values.insert(key, guess);
+    }
+    const UpdateResult update = smoother.update(due[r], new_values);
+    result.update_ms.push_back(update.time_s * 1e3);
+    result.total_time_s += update.time_s;
+  }
+  result.values = smoother.estimate();
+  result.final_error = smoother.error();
+  return result;
+}
+
+}  // namespace lcl::backend

@@ -1,0 +1,300 @@
+// IncrementalSmoother::update: validate, then (under an undo log) add variables, remove factors,
+// relinearize, add factors, refactor the affected columns; then back-substitute.
+#include "lcl/backend/incremental_smoother.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <string>
+#include <type_traits>
+#include <unordered_set>
+
+#include "incremental_state.hpp"
+#include "lcl/core/exceptions.hpp"
+
+namespace lcl::backend {
+namespace {
+
+bool isFiniteValue(const Value& value) {
+  return std::visit(
+      [](const auto& x) {
+        using T = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<T, SE3>) {
+          return x.translation().allFinite() && x.quaternion().coeffs().allFinite();
+        } else if constexpr (std::is_same_v<T, SO3>) {
+          return x.quaternion().coeffs().allFinite();
+        } else {
+          return x.allFinite();
+        }
+      },
+      value);
+}
+
+std::string factorName(std::size_t index, const Factor& factor) {
+  std::string name = "new factor " + std::to_string(index) + " (keys";
+  for (Key key : factor.keys()) name += " " + key.toString();
+  return name + ")";
+}
+
+}  // namespace
+
+void IncrementalSmootherParams::validate() const {
+  if (!(relinearize_threshold > 0)) {
+    throw InvalidArgument("IncrementalSmootherParams.relinearize_threshold must be > 0, got " +
+                          std::to_string(relinearize_threshold));
+  }
+  if (relinearize_skip < 1) {
+    throw InvalidArgument("IncrementalSmootherParams.relinearize_skip must be >= 1, got " +
+                          std::to_string(relinearize_skip));
+  }
+  if (!(wildfire_threshold >= 0)) {
+    throw InvalidArgument("IncrementalSmootherParams.wildfire_threshold must be >= 0, got " +
+                          std::to_string(wildfire_threshold));
+  }
+  if (!(fill_growth_for_reorder > 1)) {
+    throw InvalidArgument("IncrementalSmootherParams.fill_growth_for_reorder must be > 1, got " +
+                          std::to_string(fill_growth_for_reorder));
+  }
+}
+
+IncrementalSmoother::IncrementalSmoother(IncrementalSmootherParams params)
+    : state_(std::make_unique<State>()) {
+  params.validate();
+  state_->params = params;
+}
+IncrementalSmoother::~IncrementalSmoother() = default;
+IncrementalSmoother::IncrementalSmoother(IncrementalSmoother&&) noexcept = default;
+IncrementalSmoother& IncrementalSmoother::operator=(IncrementalSmoother&&) noexcept = default;
+
+namespace {
+
+/// Every check that can be made before any state changes.
+void validateUpdate(const IncrementalSmoother::State& s, const std::vector<FactorPtr>& new_factors,
+                    const Values& new_values, const std::vector<FactorId>& factors_to_remove) {
+  for (const auto& [key, value] : new_values) {
+    if (s.position.count(key)) {
+      throw DuplicateKey("IncrementalSmoother::update: variable " + key.toString() +
+                         " already exists; new_values may only hold new variables");
+    }
+    if (!isFiniteValue(value)) {
+      throw NumericalError("IncrementalSmoother::update: value of " + key.toString() +
+                           " is not finite");
+    }
+    if (tangentDim(value) > 6) {
+      throw InvalidArgument("IncrementalSmoother::update: variable " + key.toString() +
+                            " has more than 6 tangent entries");
+    }
+  }
+  std::unordered_set<FactorId> removing;
+  for (FactorId id : factors_to_remove) {
+    if (id >= s.factors.size() || !s.factors[id].factor) {
+      throw InvalidArgument("IncrementalSmoother::update: factor id " + std::to_string(id) +
+                            " is unknown or already removed");
+    }
+    if (!removing.insert(id).second) {
+      throw InvalidArgument("IncrementalSmoother::update: factor id " + std::to_string(id) +
+                            " is listed twice for removal");
+    }
+  }
+  Values local;
+  LinearizedFactor lin;
+  for (std::size_t f = 0; f < new_factors.size(); ++f) {
+    if (!new_factors[f]) {
+      throw InvalidArgument("IncrementalSmoother::update: new factor " + std::to_string(f) +
+                            " is null");
+    }
+    const Factor& factor = *new_factors[f];
+    const KeyVector& keys = factor.keys();
+    if (keys.empty()) throw InvalidArgument(factorName(f, factor) + " has no keys");
+    local = Values();
+    for (Key key : keys) {
+      if (local.exists(key)) throw InvalidArgument(factorName(f, factor) + " repeats a key");
+      if (new_values.exists(key)) {
+        local.insert(key, new_values.valueAt(key));
+      } else if (s.theta.exists(key)) {
+        local.insert(key, s.theta.valueAt(key));
+      } else {
+        throw KeyNotFound("IncrementalSmoother::update: " + factorName(f, factor) + ": variable " +
+                          key.toString() +
+                          " has no value (neither in the smoother nor in new_values)");
+      }
+    }
+    factor.linearize(local, lin);  // throws TypeMismatch for a wrong variable type
+    bool finite = lin.residual.allFinite() && lin.jacobians.size() == keys.size();
+    for (const MatrixX& J : lin.jacobians) finite = finite && J.allFinite();
+    if (!finite) {
+      throw NumericalError("IncrementalSmoother::update: " + factorName(f, factor) +
+                           " has a non-finite residual or Jacobian (measurement or noise model?)");
+    }
+  }
+}
+
+void beginJournal(IncrementalSmoother::State& s) {
+  Journal& j = s.journal;
+  j.touched.clear();
+  j.removed.clear();
+  j.num_nodes = s.nodes.size();
+  j.num_factor_slots = s.factors.size();
+  j.num_factor_positions = s.factor_positions.size();
+  j.num_active_factors = s.num_active_factors;
+  j.update_count = s.update_count;
+  j.candidates = s.candidates;
+  j.num_H_blocks = s.num_H_blocks;
+  j.num_L_blocks = s.num_L_blocks;
+  s.journaling = true;
+}
+
+void rollback(IncrementalSmoother::State& s) {
+  Journal& j = s.journal;
+  for (std::size_t t = 0; t < j.touched.size(); ++t) {
+    const int p = j.touched[t];
+    s.nodes[p] = j.saved[t];
+    s.theta.update(s.nodes[p].key, s.nodes[p].theta);
+  }
+  for (std::size_t p = j.num_nodes; p < s.nodes.size(); ++p) {
+    s.theta.erase(s.nodes[p].key);
+    s.position.erase(s.nodes[p].key);
+  }
+  s.nodes.resize(j.num_nodes);
+  s.factors.resize(j.num_factor_slots);
+  s.factor_positions.resize(j.num_factor_positions);
+  for (const auto& [id, factor] : j.removed) s.factors[id].factor = factor;
+  s.num_active_factors = j.num_active_factors;
+  s.update_count = j.update_count;
+  s.candidates = j.candidates;
+  s.num_H_blocks = j.num_H_blocks;
+  s.num_L_blocks = j.num_L_blocks;
+  for (int i : s.acc_rows) {
+    if (static_cast<std::size_t>(i) < s.slot_of_row.size()) s.slot_of_row[i] = -1;
+  }
+  s.journaling = false;
+}
+
+void addVariables(IncrementalSmoother::State& s, const Values& new_values) {
+  KeyVector keys = new_values.keys();  // increasing key order: deterministic ordering
+  for (Key key : keys) {
+    VarNode node;
+    node.key = key;
+    node.theta = new_values.valueAt(key);
+    node.dim = tangentDim(node.theta);
+    for (int e = node.dim; e < 6; ++e) node.H_diag(e, e) = 1.0;  // padding, decoupled
+    s.position.emplace(key, static_cast<int>(s.nodes.size()));
+    s.theta.insert(key, node.theta);
+    s.nodes.push_back(std::move(node));
+    ++s.num_L_blocks;
+    ++s.num_H_blocks;
+  }
+  s.resizeWorkspaces();
+  for (std::size_t p = s.journal.num_nodes; p < s.nodes.size(); ++p) s.addSeed(static_cast<int>(p));
+}
+
+void removeFactor(IncrementalSmoother::State& s, FactorId id) {
+  s.accumulateFactor(id, -1.0);
+  const FactorSlot& slot = s.factors[id];
+  for (std::uint32_t a = 0; a < slot.count; ++a) {
+    std::vector<FactorId>& list = s.mutableNode(s.factor_positions[slot.begin + a]).factors;
+    list.erase(std::find(list.begin(), list.end(), id));
+  }
+  s.journal.removed.emplace_back(id, slot.factor);
+  s.factors[id].factor.reset();
+  --s.num_active_factors;
+}
+
+/// Moves the linearization point of every candidate whose delta is still above the threshold.
+std::size_t relinearize(IncrementalSmoother::State& s) {
+  std::vector<int> moved;
+  for (int p : s.candidates) {
+    VarNode& node = s.mutableNode(p);
+    node.relinearize_candidate = false;
+    if (maxAbs(node.delta, node.dim) > s.params.relinearize_threshold) {
+      moved.push_back(p);
+    }
+  }
+  s.candidates.clear();
+  if (moved.empty()) return 0;
+  s.factor_stamp.resize(s.factors.size(), 0);
+  std::vector<FactorId> affected;
+  for (int p : moved) {
+    for (FactorId id : s.nodes[p].factors) {
+      if (s.factor_stamp[id] == s.stamp) continue;
+      s.factor_stamp[id] = s.stamp;
+      affected.push_back(id);
+    }
+  }
+  for (FactorId id : affected) s.accumulateFactor(id, -1.0);
+  for (int p : moved) {
+    VarNode& node = s.mutableNode(p);
+    node.theta = retract(node.theta, node.delta.head(node.dim));
+    node.delta.setZero();
+    s.theta.update(node.key, node.theta);
+  }
+  for (FactorId id : affected) s.accumulateFactor(id, +1.0);
+  return moved.size();
+}
+
+FactorId addFactor(IncrementalSmoother::State& s, const FactorPtr& factor) {
+  const FactorId id = s.factors.size();
+  FactorSlot slot;
+  slot.factor = factor;
+  slot.begin = static_cast<std::uint32_t>(s.factor_positions.size());
+  slot.count = static_cast<std::uint32_t>(factor->keys().size());
+  for (Key key : factor->keys()) {
+    const int p = s.position.at(key);
+    s.factor_positions.push_back(p);
+    s.mutableNode(p).factors.push_back(id);
+  }
+  s.factors.push_back(slot);
+  ++s.num_active_factors;
+  s.accumulateFactor(id, +1.0);
+  return id;
+}
+
+}  // namespace
+
+UpdateResult IncrementalSmoother::update(const std::vector<FactorPtr>& new_factors,
+                                         const Values& new_values,
+                                         const std::vector<FactorId>& factors_to_remove) {
+  const auto t0 = std::chrono::steady_clock::now();
+  State& s = *state_;
+  validateUpdate(s, new_factors, new_values, factors_to_remove);
+  UpdateResult result;
+  ++s.stamp;
+  s.seeds.clear();
+  beginJournal(s);
+  try {
+    addVariables(s, new_values);
+    for (FactorId id : factors_to_remove) removeFactor(s, id);
+    if (++s.update_count % static_cast<std::size_t>(s.params.relinearize_skip) == 0) {
+      result.variables_relinearized = relinearize(s);
+    }
+    for (const FactorPtr& factor : new_factors) {
+      result.new_factor_ids.push_back(addFactor(s, factor));
+    }
+    result.variables_reeliminated = s.refactor();
+  } catch (...) {
+    rollback(s);
+    throw;
+  }
+  s.journaling = false;
+  // The recomputed columns are exactly those marked by refactor() with the current stamp.
+  std::vector<int> changed;
+  changed.reserve(result.variables_reeliminated);
+  for (int j : s.journal.touched) {
+    if (s.solve_stamp[j] == s.stamp) changed.push_back(j);
+  }
+  for (std::size_t p = s.journal.num_nodes; p < s.nodes.size(); ++p) {
+    changed.push_back(static_cast<int>(p));
+  }
+  s.backSubstitute(changed, false);
+  if (s.params.reordering == IncrementalSmootherParams::Reordering::kConstrainedColamd &&
+      s.num_H_blocks > 0) {
+    const double fill = static_cast<double>(s.num_L_blocks) / static_cast<double>(s.num_H_blocks);
+    if (s.fill_at_last_order == 0) s.fill_at_last_order = fill;
+    if (fill > s.params.fill_growth_for_reorder * s.fill_at_last_order) {
+      result.reordered = s.reorder();
+    }
+  }
+  result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace lcl::backend

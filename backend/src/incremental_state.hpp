@@ -1,0 +1,115 @@
+#pragma once
+// Private state of IncrementalSmoother: the block normal equations H delta = b at theta, their
+// block Cholesky factor L (one 6x6 block column per variable, rows sorted), the forward
+// solution y = L^-1 b and delta = L^-T y. Variables with fewer than 6 tangent entries are padded:
+// the padded entries have H = I, b = 0 and no coupling, so their delta stays 0.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "lcl/backend/incremental_smoother.hpp"
+
+namespace lcl::backend {
+
+/// Largest |v[e]| over the first `dim` entries (the variable's own tangent, padding excluded).
+inline double maxAbs(const Vector6& v, int dim) {
+  double largest = 0;
+  for (int e = 0; e < dim; ++e) largest = std::max(largest, std::abs(v[e]));
+  return largest;
+}
+
+/// One variable: its column of H (lower part), of L, and its row structure in L.
+struct VarNode {
+  Key key;
+  int dim = 6;
+  Value theta;  // linearization point
+  Vector6 delta = Vector6::Zero();
+  Vector6 y = Vector6::Zero();
+  Vector6 b = Vector6::Zero();  // -J^T r summed over the factors
+  Matrix6 H_diag = Matrix6::Zero();
+  std::vector<int> H_rows;  // positions i > j with H(i, j) structurally nonzero
+  std::vector<Matrix6> H_blocks;
+  Matrix6 L_diag = Matrix6::Identity();  // lower triangular
+  Matrix6 L_diag_inv = Matrix6::Identity();
+  std::vector<int> L_rows;  // sorted positions i > j; L_rows[0] is the elimination-tree parent
+  std::vector<Matrix6> L_blocks;
+  std::vector<int> row_struct;    // positions k < j with L(j, k) structurally nonzero
+  std::vector<FactorId> factors;  // active factors on this variable
+  bool relinearize_candidate = false;
+};
+
+struct FactorSlot {
+  FactorPtr factor;         // null once removed
+  std::uint32_t begin = 0;  // into State::factor_positions
+  std::uint32_t count = 0;
+};
+
+/// Undo log of one update: copies of every pre-existing node before its first change.
+struct Journal {
+  std::vector<int> touched;
+  std::vector<VarNode> saved;  // capacity reused between updates
+  std::size_t num_nodes = 0;
+  std::size_t num_factor_slots = 0;
+  std::size_t num_factor_positions = 0;
+  std::size_t num_active_factors = 0;
+  std::size_t update_count = 0;
+  std::vector<std::pair<FactorId, FactorPtr>> removed;
+  std::vector<int> candidates;
+  std::size_t num_H_blocks = 0;
+  std::size_t num_L_blocks = 0;
+};
+
+struct IncrementalSmoother::State {
+  IncrementalSmootherParams params;
+  std::vector<VarNode> nodes;  // by position in the ordering
+  std::unordered_map<Key, int> position;
+  Values theta;  // mirror of nodes[*].theta for Factor::linearize
+  std::vector<FactorSlot> factors;
+  std::vector<int> factor_positions;
+  std::size_t num_active_factors = 0;
+  std::size_t update_count = 0;
+  std::vector<int> candidates;  // positions with relinearize_candidate set
+  std::size_t num_H_blocks = 0;
+  std::size_t num_L_blocks = 0;
+  double fill_at_last_order = 0;  // num_L_blocks / num_H_blocks right after ordering
+
+  // Undo log and per-update marks (stamps avoid O(n) clears).
+  Journal journal;
+  bool journaling = false;
+  std::uint32_t stamp = 1;
+  std::vector<std::uint32_t> journal_stamp, seed_stamp, solve_stamp, factor_stamp_by_pos;
+  std::vector<std::uint32_t> factor_stamp;
+
+  // Workspaces, kept between updates so that steady state does not allocate.
+  LinearizedFactor linearized;
+  std::vector<int> slot_of_row;
+  std::vector<int> acc_rows;
+  std::vector<Matrix6> acc_blocks;
+  std::vector<int> heap;
+  std::vector<int> seeds;
+
+  /// The node at `j`, journaled before its first change in the current update.
+  VarNode& mutableNode(int j);
+  /// Grows the per-position arrays to the number of nodes.
+  void resizeWorkspaces();
+  /// Adds `sign` times the linearization of factor `id` at theta to H and b; marks its
+  /// variables as seeds. Throws NumericalError for a non-finite linearization.
+  void accumulateFactor(FactorId id, double sign);
+  /// Marks position `j` as a variable whose column of H changed.
+  void addSeed(int j);
+  /// Recomputes the columns of L (and y) of every ancestor of the seeds; returns how many.
+  std::size_t refactor();
+  /// Recomputes delta from the root down, starting from `start` and spreading below while the
+  /// change exceeds the wildfire threshold (`full`: every position).
+  void backSubstitute(const std::vector<int>& start, bool full);
+  /// Recomputes a fill-reducing ordering with the newest variable last and rebuilds the factor.
+  /// Returns false (state unchanged) if the rebuilt factor would be singular.
+  bool reorder();
+  /// Throws IndeterminantSystem for the column at `j`.
+  [[noreturn]] void throwIndeterminant(int j) const;
+};
+
+}  // namespace lcl::backend

@@ -1,0 +1,150 @@
+// The incremental smoother reaches the batch Levenberg-Marquardt optimum, with either ordering,
+// after factor removal, and its marginals match the batch ones.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "incremental_test_graphs.hpp"
+#include "lcl/backend/incremental_smoother.hpp"
+#include "lcl/backend/levenberg_marquardt.hpp"
+#include "lcl/backend/marginals.hpp"
+
+namespace lcl::backend {
+namespace {
+
+using testing::makeLoopGraph;
+using testing::maxPoseDifference;
+using Reordering = IncrementalSmootherParams::Reordering;
+
+IncrementalSmootherParams tightParams(Reordering reordering) {
+  IncrementalSmootherParams params;
+  params.reordering = reordering;
+  params.relinearize_threshold = 1e-9;  // relinearize every variable that moves
+  params.wildfire_threshold = 0;
+  params.fill_growth_for_reorder = 1.05;  // reorder often in these small graphs
+  return params;
+}
+
+Values batchOptimum(const FactorGraph& graph, const Values& initial) {
+  LevenbergMarquardtParams params;
+  params.relative_error_tol = 1e-12;
+  params.absolute_error_tol = 1e-14;
+  return optimizeLevenbergMarquardt(graph, initial, params).values;
+}
+
+/// A few updates without new factors: Gauss-Newton steps at the relinearized point.
+void converge(IncrementalSmoother& smoother) {
+  for (int k = 0; k < 5; ++k) smoother.update({}, Values());
+}
+
+class IncrementalOrdering : public ::testing::TestWithParam<Reordering> {};
+
+TEST_P(IncrementalOrdering, ReplayReachesBatchOptimum) {
+  const auto g = makeLoopGraph(60);
+  const Values optimum = batchOptimum(g.all(), g.initial);
+  ReplayResult replay =
+      replayIncrementally(g.factors, g.initial, g.anchors, tightParams(GetParam()));
+  EXPECT_EQ(replay.values.size(), g.initial.size());
+  EXPECT_EQ(replay.update_ms.size(), g.initial.size());
+  // Replay with relinearization of every moving variable is already near the optimum.
+  EXPECT_NEAR(replay.final_error, g.all().error(optimum), 1e-3 * g.all().error(optimum));
+}
+
+TEST_P(IncrementalOrdering, ConvergedEstimateEqualsBatchOptimum) {
+  const auto g = makeLoopGraph(80, 11);
+  const Values optimum = batchOptimum(g.all(), g.initial);
+  IncrementalSmoother smoother(tightParams(GetParam()));
+  // All at once is legal too.
+  smoother.update(g.anchorsThenFactors(), g.initial);
+  converge(smoother);
+  EXPECT_LT(maxPoseDifference(smoother.estimate(), optimum), 1e-6);
+  EXPECT_NEAR(smoother.error(), g.all().error(optimum), 1e-8);
+  EXPECT_EQ(smoother.numVariables(), g.initial.size());
+  EXPECT_EQ(smoother.numFactors(), g.factors.size() + 1);
+}
+
+TEST_P(IncrementalOrdering, MarginalsMatchBatch) {
+  const auto g = makeLoopGraph(40, 3);
+  IncrementalSmoother smoother(tightParams(GetParam()));
+  smoother.update(g.anchorsThenFactors(), g.initial);
+  converge(smoother);
+  const Values estimate = smoother.estimate();
+  // The smoother's marginals are at its linearization point; after convergence that equals the
+  // estimate up to the (zero) delta.
+  const Marginals marginals(g.all(), estimate);
+  for (int i : {0, 13, 27, 39}) {
+    const MatrixX expected = marginals.covariance(Key(i));
+    const MatrixX actual = smoother.marginalCovariance(Key(i));
+    EXPECT_LT((actual - expected).norm(), 1e-6 * expected.norm()) << "x" << i;
+  }
+}
+
+TEST_P(IncrementalOrdering, RemovedPriorEqualsBatchWithoutIt) {
+  auto g = makeLoopGraph(50, 5);
+  // A wrong absolute prior (an SCR fix 2 m off) on x20, retracted later.
+  const SE3 wrong =
+      testing::circlePose(20, 50) * SE3::Exp((Vector6() << 0, 0, 0.2, 2, 0, 0).finished());
+  const FactorPtr scr =
+      std::make_shared<PriorFactor>(Key(20), wrong, NoiseModel::Isotropic(6, 0.5));
+  IncrementalSmoother smoother(tightParams(GetParam()));
+  const UpdateResult first = smoother.update(g.anchorsThenFactors(), g.initial);
+  const UpdateResult added = smoother.update({scr}, Values());
+  ASSERT_EQ(first.new_factor_ids.size(), g.factors.size() + 1);
+  ASSERT_EQ(added.new_factor_ids.size(), 1u);
+  converge(smoother);
+  const FactorGraph without = g.all();
+  FactorGraph with = without;
+  with.add(scr);
+  EXPECT_LT(maxPoseDifference(smoother.estimate(), batchOptimum(with, g.initial)), 1e-6);
+
+  smoother.update({}, Values(), {added.new_factor_ids[0]});
+  converge(smoother);
+  EXPECT_EQ(smoother.numFactors(), without.size());
+  EXPECT_LT(maxPoseDifference(smoother.estimate(), batchOptimum(without, g.initial)), 1e-6);
+  EXPECT_THROW(smoother.factor(added.new_factor_ids[0]), InvalidArgument);
+}
+
+INSTANTIATE_TEST_SUITE_P(Orderings, IncrementalOrdering,
+                         ::testing::Values(Reordering::kNatural, Reordering::kConstrainedColamd),
+                         [](const ::testing::TestParamInfo<Reordering>& param_info) {
+                           return std::string(param_info.param == Reordering::kNatural ? "Natural"
+                                                                                       : "Colamd");
+                         });
+
+TEST(IncrementalSmoother, MarginalOfChainMatchesClosedForm) {
+  // Prior sigma 0.1 on x0, exact odometry with sigma 0.2 at identity: Sigma1 = Sigma0 + Sigma01.
+  IncrementalSmoother smoother;
+  Values values;
+  values.insert(Key(0), SE3());
+  values.insert(Key(1), SE3());
+  smoother.update(
+      {std::make_shared<PriorFactor>(Key(0), SE3(), NoiseModel::Isotropic(6, 0.1)),
+       std::make_shared<BetweenFactor>(Key(0), Key(1), SE3(), NoiseModel::Isotropic(6, 0.2))},
+      values);
+  EXPECT_TRUE(smoother.marginalCovariance(Key(0)).isApprox(0.01 * Matrix6::Identity(), 1e-12));
+  EXPECT_TRUE(smoother.marginalCovariance(Key(1)).isApprox(0.05 * Matrix6::Identity(), 1e-12));
+}
+
+TEST(IncrementalSmoother, DefaultParamsReachOptimumWithinTolerance) {
+  const auto g = makeLoopGraph(100, 9);
+  const Values optimum = batchOptimum(g.all(), g.initial);
+  const ReplayResult replay = replayIncrementally(g.factors, g.initial, g.anchors);
+  EXPECT_LT(replay.final_error, 1.01 * g.all().error(optimum) + 1e-6);
+}
+
+TEST(IncrementalSmootherParams, ValidateNamesTheField) {
+  IncrementalSmootherParams params;
+  params.relinearize_skip = 0;
+  try {
+    params.validate();
+    FAIL() << "expected InvalidArgument";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("relinearize_skip"), std::string::npos);
+  }
+  params = {};
+  params.wildfire_threshold = -1;
+  EXPECT_THROW(IncrementalSmoother{params}, InvalidArgument);
+}
+
+}  // namespace
+}  // namespace lcl::backend
