@@ -1,6 +1,236 @@
-// Placeholder so the tree configures; replaced by the io/apps engineer.
+// `lcl optimize`: batch pose-graph optimization of a g2o file.
+//
+//   1. read the graph (optionally repairing indefinite information matrices);
+//   2. anchor the first vertex with a tight prior at its initial pose (gauge);
+//   3. initialize: the file's vertices (chained odometry) or chordal relaxation;
+//   4. solve with Gauss-Newton, Levenberg-Marquardt or Ceres;
+//   5. report on stdout, then write the optional g2o and JSON outputs, atomically.
+//
+// Errors are the edges-only objective 0.5 * sum of squared whitened residuals, the anchor
+// excluded (it is reported separately as anchor_error); docs/g2o.md.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <ostream>
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "commands.hpp"
+#include "lcl/backend/ceres_solver.hpp"
+#include "lcl/backend/chordal_initialization.hpp"
+#include "lcl/backend/gauss_newton.hpp"
+#include "lcl/backend/levenberg_marquardt.hpp"
+#include "lcl/core/exceptions.hpp"
+#include "lcl/factors/prior_factor.hpp"
+#include "lcl/io/atomic_file.hpp"
+#include "lcl/io/g2o.hpp"
 
 namespace lcl::apps {
-void addOptimizeCommand(CLI::App& app) { app.add_subcommand("optimize", "not yet available"); }
+namespace {
+
+/// Sigma (rad and m) of the prior that fixes the first vertex.
+constexpr double kAnchorSigma = 1e-3;
+
+struct OptimizeOptions {
+  std::string input;
+  std::string output;  // optimized g2o; empty = not written
+  std::string json;    // summary; empty = not written
+  std::string solver = "lm";
+  std::string init = "odometry";
+  bool repair_information = false;
+  int max_iterations = 0;  // 0 = the solver's default
+};
+
+/// The graph as read, and the factor graphs built from it.
+struct PoseGraphProblem {
+  io::G2oGraph g2o;
+  backend::FactorGraph edges;  // one BetweenFactor per g2o edge
+  backend::FactorGraph graph;  // edges plus the anchor prior
+  Key anchor;
+};
+
+struct OptimizeReport {
+  backend::OptimizationResult result;
+  double input_error = 0.0;    // edges at the file's vertices
+  double initial_error = 0.0;  // edges at the solver's starting point
+  double final_error = 0.0;    // edges at the result
+  double anchor_error = 0.0;   // the anchor prior at the result
+  double init_time_s = 0.0;
+};
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+PoseGraphProblem loadProblem(const OptimizeOptions& options) {
+  io::G2oReadOptions read_options;
+  read_options.repair_information = options.repair_information;
+  PoseGraphProblem problem;
+  problem.g2o = io::readG2o(options.input, read_options);
+  if (problem.g2o.vertex_order.empty()) {
+    throw InvalidArgument(options.input + ": no VERTEX_SE3:QUAT in the file");
+  }
+  for (FactorPtr& factor : io::makeBetweenFactors(problem.g2o.edges)) {
+    problem.edges.add(factor);
+    problem.graph.add(std::move(factor));
+  }
+  problem.anchor = problem.g2o.vertex_order.front();
+  problem.graph.emplace<PriorFactor>(problem.anchor, problem.g2o.values.at<SE3>(problem.anchor),
+                                     NoiseModel::Isotropic(6, kAnchorSigma));
+  return problem;
+}
+
+Values initialGuess(const PoseGraphProblem& problem, const OptimizeOptions& options) {
+  if (options.init == "chordal") {
+    return backend::initializeChordal(problem.edges, problem.g2o.values, problem.anchor);
+  }
+  return problem.g2o.values;
+}
+
+template <class Params>
+Params withIterations(Params params, const OptimizeOptions& options) {
+  if (options.max_iterations > 0) params.max_iterations = options.max_iterations;
+  params.validate();
+  return params;
+}
+
+backend::OptimizationResult solveBatch(const PoseGraphProblem& problem, const Values& initial,
+                                       const OptimizeOptions& options) {
+  if (options.solver == "gn") {
+    return backend::optimizeGaussNewton(problem.graph, initial,
+                                        withIterations(backend::GaussNewtonParams{}, options));
+  }
+  if (options.solver == "ceres") {
+    return backend::optimizeCeres(problem.graph, initial,
+                                  withIterations(backend::CeresParams{}, options));
+  }
+  return backend::optimizeLevenbergMarquardt(
+      problem.graph, initial, withIterations(backend::LevenbergMarquardtParams{}, options));
+}
+
+OptimizeReport optimize(const PoseGraphProblem& problem, const OptimizeOptions& options) {
+  OptimizeReport report;
+  report.input_error = problem.edges.error(problem.g2o.values);
+  const auto init_start = std::chrono::steady_clock::now();
+  const Values initial = initialGuess(problem, options);
+  report.init_time_s = options.init == "odometry" ? 0.0 : secondsSince(init_start);
+  report.initial_error = problem.edges.error(initial);
+  // An incremental replay (one update per vertex) would be a second branch here.
+  report.result = solveBatch(problem, initial, options);
+  const backend::Summary& summary = report.result.summary;
+  if (summary.termination == backend::Termination::kFailed) {
+    throw Error(options.input + ": solver " + options.solver + " failed: " + summary.message);
+  }
+  report.final_error = problem.edges.error(report.result.values);
+  report.anchor_error = problem.graph.error(report.result.values) - report.final_error;
+  return report;
+}
+
+void printSummary(const PoseGraphProblem& problem, const OptimizeOptions& options,
+                  const OptimizeReport& report) {
+  const backend::Summary& summary = report.result.summary;
+  std::printf("lcl optimize: %s\n", options.input.c_str());
+  std::printf("  vertices %zu, edges %zu\n", problem.g2o.values.size(), problem.g2o.edges.size());
+  if (options.repair_information) {
+    std::printf("  repaired information matrices: %zu\n", problem.g2o.repaired_edges);
+  }
+  std::printf("  solver %s, init %s (%.3f s)\n", options.solver.c_str(), options.init.c_str(),
+              report.init_time_s);
+  std::printf("  iterations %d, termination %s\n", summary.iterations,
+              backend::toString(summary.termination));
+  std::printf("  error %.10g -> %.10g (edges only)\n", report.initial_error, report.final_error);
+  std::printf("  solve time %.3f s\n", summary.solve_time_s);
+}
+
+std::string jsonString(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buffer[8];
+      std::snprintf(buffer, sizeof(buffer), "\\u%04x", c);
+      out += buffer;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+std::string jsonNumber(double value) {
+  if (!std::isfinite(value)) return "null";
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.17g", value);
+  return buffer;
+}
+
+void writeJson(const std::string& path, const PoseGraphProblem& problem,
+               const OptimizeOptions& options, const OptimizeReport& report) {
+  const backend::Summary& summary = report.result.summary;
+  // Ordered as written; every value already JSON text.
+  const std::vector<std::pair<const char*, std::string>> fields = {
+      {"input", jsonString(options.input)},
+      {"solver", jsonString(options.solver)},
+      {"init", jsonString(options.init)},
+      {"vertices", std::to_string(problem.g2o.values.size())},
+      {"edges", std::to_string(problem.g2o.edges.size())},
+      {"repaired_edges", std::to_string(problem.g2o.repaired_edges)},
+      {"iterations", std::to_string(summary.iterations)},
+      {"termination", jsonString(backend::toString(summary.termination))},
+      {"message", jsonString(summary.message)},
+      {"input_error", jsonNumber(report.input_error)},
+      {"initial_error", jsonNumber(report.initial_error)},
+      {"final_error", jsonNumber(report.final_error)},
+      {"anchor_error", jsonNumber(report.anchor_error)},
+      {"init_time_s", jsonNumber(report.init_time_s)},
+      {"solve_time_s", jsonNumber(summary.solve_time_s)},
+  };
+  io::writeFileAtomically(path, [&](std::ostream& out) {
+    out << "{\n";
+    for (std::size_t i = 0; i < fields.size(); ++i) {
+      out << "  \"" << fields[i].first << "\": " << fields[i].second
+          << (i + 1 < fields.size() ? ",\n" : "\n");
+    }
+    out << "}\n";
+  });
+}
+
+void runOptimize(const OptimizeOptions& options) {
+  const PoseGraphProblem problem = loadProblem(options);
+  const OptimizeReport report = optimize(problem, options);
+  printSummary(problem, options, report);
+  if (!options.output.empty()) {
+    io::writeG2o(options.output, report.result.values, problem.g2o.edges);
+  }
+  if (!options.json.empty()) writeJson(options.json, problem, options, report);
+}
+
+}  // namespace
+
+void addOptimizeCommand(CLI::App& app) {
+  auto options = std::make_shared<OptimizeOptions>();
+  CLI::App* command = app.add_subcommand("optimize", "Batch pose-graph optimization of a g2o file");
+  command->add_option("--input", options->input, "g2o file (VERTEX_SE3:QUAT / EDGE_SE3:QUAT)")
+      ->required();
+  command->add_option("--output", options->output, "write the optimized graph here (g2o)");
+  command->add_option("--solver", options->solver, "gn, lm or ceres")
+      ->check(CLI::IsMember({"gn", "lm", "ceres"}))
+      ->capture_default_str();
+  command->add_option("--json", options->json, "write a JSON summary here");
+  command->add_option("--init", options->init, "initial guess: odometry (the file's) or chordal")
+      ->check(CLI::IsMember({"odometry", "chordal"}))
+      ->capture_default_str();
+  command->add_flag("--repair-information", options->repair_information,
+                    "raise eigenvalues below 1e-6 x the largest instead of rejecting the edge");
+  command
+      ->add_option("--max-iterations", options->max_iterations,
+                   "iteration budget (default: the solver's)")
+      ->check(CLI::PositiveNumber);
+  command->callback([options] { runOptimize(*options); });
+}
+
 }  // namespace lcl::apps

@@ -32,8 +32,7 @@ class TemporaryFileGuard {
 
 }  // namespace
 
-void writeFileAtomically(const std::string& path,
-                         const std::function<void(std::ostream&)>& write) {
+void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
   const std::string tmp_path = path + ".tmp";
   std::ofstream out(tmp_path, std::ios::binary | std::ios::trunc);
   if (!out) throwIoError("create", tmp_path, errno);

@@ -15,7 +15,6 @@ namespace lcl::io {
 /// Calls `write` on a stream to `<path>.tmp`, then renames it to `path`. Throws lcl::Error
 /// naming the path and the system's reason if the file cannot be created, written or renamed;
 /// rethrows whatever `write` throws. Either way nothing is left at `<path>.tmp`.
-void writeFileAtomically(const std::string& path,
-                         const std::function<void(std::ostream&)>& write);
+void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write);
 
 }  // namespace lcl::io

@@ -1,0 +1,159 @@
+// `lcl optimize` end to end, through the real binary: exit codes, the one-line error contract,
+// atomic outputs and the JSON summary.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+
+#include "flat_json.hpp"
+#include "lcl/io/g2o.hpp"
+#include "run_cli.hpp"
+
+namespace lcl::apps {
+namespace {
+
+using io::testing::TempDir;
+using testing::runLcl;
+
+const std::string kPose3Example = std::string(LCL_BUNDLED_DATA_DIR) + "/posegraph/pose3example.g2o";
+
+const char* const kTwoVertices =
+    "VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\nVERTEX_SE3:QUAT 1 1.1 0 0 0 0 0 1\n";
+
+std::string edgeLine(const std::string& info) {
+  return "EDGE_SE3:QUAT 0 1 1 0 0 0 0 0 1 " + info + "\n";
+}
+
+std::size_t lineCount(const std::string& text) {
+  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+}
+
+void expectOneErrorLine(const testing::CliRun& run, const std::string& prefix) {
+  EXPECT_NE(run.exit_code, 0);
+  EXPECT_EQ(lineCount(run.err), 1u) << run.err;
+  EXPECT_EQ(run.err.rfind("lcl: error: " + prefix, 0), 0u) << run.err;
+}
+
+TEST(OptimizeCommand, MalformedInputFailsWithOneLineAndWritesNothing) {
+  const TempDir dir;
+  const std::string input =
+      dir.write("bad.g2o", std::string(kTwoVertices) + "EDGE_SE3:QUAT 0 1 1 0 0 nan 0 0 1\n");
+  const std::string output = dir.file("out.g2o");
+  const std::string json = dir.file("out.json");
+  const testing::CliRun run =
+      runLcl(dir, {"optimize", "--input", input, "--output", output, "--json", json});
+  expectOneErrorLine(run, input + ":3: ");
+  EXPECT_NE(run.err.find("truncated line"), std::string::npos) << run.err;
+  EXPECT_FALSE(std::filesystem::exists(output));
+  EXPECT_FALSE(std::filesystem::exists(json));
+  EXPECT_FALSE(std::filesystem::exists(output + ".tmp"));
+}
+
+TEST(OptimizeCommand, MissingInputFailsWithOneLine) {
+  const TempDir dir;
+  const std::string input = dir.file("absent.g2o");
+  expectOneErrorLine(runLcl(dir, {"optimize", "--input", input}), "cannot open '" + input + "'");
+}
+
+TEST(OptimizeCommand, IndefiniteInformationNeedsRepair) {
+  const TempDir dir;
+  const std::string input =
+      dir.write("indefinite.g2o",
+                std::string(kTwoVertices) + edgeLine("1 0 0 0 0 0 1 0 0 0 0 -1 0 0 0 1 0 0 1 0 1"));
+  const std::string json = dir.file("s.json");
+  const testing::CliRun rejected = runLcl(dir, {"optimize", "--input", input, "--json", json});
+  expectOneErrorLine(rejected, input + ":3: information matrix is not positive definite");
+  EXPECT_FALSE(std::filesystem::exists(json));
+
+  const testing::CliRun repaired =
+      runLcl(dir, {"optimize", "--input", input, "--json", json, "--repair-information"});
+  ASSERT_EQ(repaired.exit_code, 0) << repaired.err;
+  EXPECT_NE(repaired.out.find("repaired information matrices: 1"), std::string::npos)
+      << repaired.out;
+  const auto summary = testing::FlatJsonParser(io::testing::readText(json)).parse();
+  ASSERT_TRUE(summary.has_value());
+  EXPECT_EQ(summary->at("repaired_edges"), "1");
+}
+
+TEST(OptimizeCommand, UnknownSolverIsRejected) {
+  const TempDir dir;
+  const testing::CliRun run =
+      runLcl(dir, {"optimize", "--input", kPose3Example, "--solver", "sgd"});
+  EXPECT_NE(run.exit_code, 0);
+  EXPECT_FALSE(run.err.empty());
+}
+
+struct SolverCase {
+  const char* solver;
+  const char* init;
+};
+
+class OptimizeSolvers : public ::testing::TestWithParam<SolverCase> {};
+
+TEST_P(OptimizeSolvers, WritesJsonSummaryAndOptimizedGraph) {
+  const SolverCase& c = GetParam();
+  const TempDir dir;
+  const std::string output = dir.file("out.g2o");
+  const std::string json = dir.file("summary.json");
+  const testing::CliRun run =
+      runLcl(dir, {"optimize", "--input", kPose3Example, "--solver", c.solver, "--init", c.init,
+                   "--output", output, "--json", json});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_TRUE(run.err.empty()) << run.err;
+  EXPECT_NE(run.out.find("vertices 5, edges 6"), std::string::npos) << run.out;
+
+  const std::string text = io::testing::readText(json);
+  const auto summary = testing::FlatJsonParser(text).parse();
+  ASSERT_TRUE(summary.has_value()) << "not valid flat JSON:\n" << text;
+  for (const char* field :
+       {"initial_error", "final_error", "iterations", "solve_time_s", "termination", "init_time_s",
+        "solver", "vertices", "edges", "repaired_edges"}) {
+    EXPECT_EQ(summary->count(field), 1u) << field;
+  }
+  EXPECT_EQ(summary->at("solver"), c.solver);
+  EXPECT_EQ(summary->at("vertices"), "5");
+  EXPECT_EQ(summary->at("edges"), "6");
+  EXPECT_EQ(summary->at("repaired_edges"), "0");
+  EXPECT_NE(summary->at("termination"), "failed");
+  const double initial_error = std::stod(summary->at("initial_error"));
+  const double final_error = std::stod(summary->at("final_error"));
+  EXPECT_LT(final_error, initial_error);
+  EXPECT_GE(std::stod(summary->at("solve_time_s")), 0.0);
+  EXPECT_GE(std::stoi(summary->at("iterations")), 1);
+  // The anchor sits on the gauge freedom: at the optimum it costs (almost) nothing.
+  EXPECT_LT(std::stod(summary->at("anchor_error")), 1e-6 * std::max(final_error, 1e-3));
+
+  const io::G2oGraph optimized = io::readG2o(output);
+  EXPECT_EQ(optimized.values.size(), 5u);
+  EXPECT_EQ(optimized.edges.size(), 6u);
+  EXPECT_FALSE(std::filesystem::exists(output + ".tmp"));
+  EXPECT_FALSE(std::filesystem::exists(json + ".tmp"));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    EverySolver, OptimizeSolvers,
+    ::testing::Values(SolverCase{"gn", "odometry"}, SolverCase{"lm", "odometry"},
+                      SolverCase{"ceres", "odometry"}, SolverCase{"lm", "chordal"}),
+    [](const ::testing::TestParamInfo<SolverCase>& param_info) {
+      return std::string(param_info.param.solver) + "_" + param_info.param.init;
+    });
+
+TEST(OptimizeCommand, AllSolversReachTheSameOptimum) {
+  const TempDir dir;
+  std::vector<double> errors;
+  for (const char* solver : {"gn", "lm", "ceres"}) {
+    const std::string json = dir.file(std::string(solver) + ".json");
+    const testing::CliRun run =
+        runLcl(dir, {"optimize", "--input", kPose3Example, "--solver", solver, "--json", json});
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    const auto summary = testing::FlatJsonParser(io::testing::readText(json)).parse();
+    ASSERT_TRUE(summary.has_value());
+    errors.push_back(std::stod(summary->at("final_error")));
+  }
+  // Within the stopping tolerances (relative decrease 1e-5 for lcl, 1e-6 for Ceres).
+  EXPECT_NEAR(errors[0], errors[1], 1e-5 * errors[1]);
+  EXPECT_NEAR(errors[2], errors[1], 1e-5 * errors[1]);
+}
+
+}  // namespace
+}  // namespace lcl::apps
