@@ -1,0 +1,31 @@
+#pragma once
+/// @file extrinsics.hpp
+/// The explicit frame changes between producers (DESIGN.md, "Real outputs lcl reads as they
+/// are"): a SLAM trajectory lives in its own odometry frame (its first pose is usually the
+/// identity) and its own body frame; an SCR localizer in the map's world frame and its body
+/// frame. Nothing here is applied implicitly; callers say which transform they mean.
+
+#include "lcl/core/se3.hpp"
+#include "lcl/io/trajectory.hpp"
+
+namespace lcl::io {
+
+/// `T_world_body = T_world_odom * T_odom_body` for every pose: moves a SLAM trajectory given as
+/// `T_odom_body` into the world frame.
+Trajectory applyWorldFromOdom(const SE3& T_world_odom, const Trajectory& odom_trajectory);
+
+/// `T_world_bodyScr = T_world_bodySlam * T_bodySlam_bodyScr` for every pose: expresses a
+/// trajectory of the SLAM body frame as poses of the SCR body frame.
+Trajectory applyBodyExtrinsic(const Trajectory& slam_body_trajectory,
+                              const SE3& T_bodySlam_bodyScr);
+
+/// `T_world_odom` that maps the first pose of `odom_trajectory` onto `T_world_first`
+/// (`T_world_first * T_odom_first^-1`). Throws InvalidArgument if the trajectory is empty.
+SE3 worldFromOdomByFirstPose(const SE3& T_world_first, const Trajectory& odom_trajectory);
+
+/// PIN-SLAM's NCLT body frame in NCLT's (z-down) body frame: PIN-SLAM's points are
+/// `(x, -y, -z + 0.957)` of NCLT's, i.e. a rotation of pi about x and a 0.957 m offset
+/// (DESIGN.md). Returns `T_ncltBody_pinBody`.
+SE3 ncltBodyFromPinSlamBody();
+
+}  // namespace lcl::io

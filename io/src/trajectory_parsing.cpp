@@ -1,0 +1,142 @@
+#include "trajectory_parsing.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "lcl/core/exceptions.hpp"
+
+namespace lcl::io::detail {
+namespace {
+
+std::string trim(const std::string& s) {
+  const std::size_t begin = s.find_first_not_of(" \t\r");
+  if (begin == std::string::npos) return "";
+  const std::size_t end = s.find_last_not_of(" \t\r");
+  return s.substr(begin, end - begin + 1);
+}
+
+std::string formatNumber(double value) {
+  std::ostringstream os;
+  os.precision(17);
+  os << value;
+  return os.str();
+}
+
+}  // namespace
+
+std::vector<DataLine> readDataLines(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Error("cannot open '" + path + "': " + std::strerror(errno));
+  std::vector<DataLine> lines;
+  std::string text;
+  std::size_t number = 0;
+  while (std::getline(in, text)) {
+    ++number;
+    const std::string trimmed = trim(text);
+    if (trimmed.empty() || trimmed[0] == '#') continue;
+    lines.push_back({number, trimmed});
+  }
+  if (in.bad()) throw Error("cannot read '" + path + "'");
+  return lines;
+}
+
+std::vector<std::string> splitFields(const std::string& text, char separator) {
+  std::vector<std::string> fields;
+  if (separator == ' ') {
+    std::istringstream is(text);
+    std::string field;
+    while (is >> field) fields.push_back(field);
+    return fields;
+  }
+  std::size_t begin = 0;
+  while (true) {
+    const std::size_t end = text.find(separator, begin);
+    fields.push_back(trim(text.substr(begin, end - begin)));
+    if (end == std::string::npos) break;
+    begin = end + 1;
+  }
+  return fields;
+}
+
+std::vector<double> parseNumbers(const std::string& path, const DataLine& line,
+                                 const std::vector<std::string>& fields) {
+  std::vector<double> numbers(fields.size());
+  for (std::size_t k = 0; k < fields.size(); ++k) {
+    const char* begin = fields[k].c_str();
+    char* end = nullptr;
+    numbers[k] = std::strtod(begin, &end);
+    if (fields[k].empty() || end != begin + fields[k].size()) {
+      throw ParseError(path, line.number,
+                       "column " + std::to_string(k + 1) + " '" + fields[k] + "' is not a number");
+    }
+    if (!std::isfinite(numbers[k])) {
+      throw ParseError(path, line.number,
+                       "column " + std::to_string(k + 1) + " '" + fields[k] + "' is not finite");
+    }
+  }
+  return numbers;
+}
+
+bool parseInteger(const std::string& field, std::int64_t* value) {
+  if (field.empty()) return false;
+  const std::size_t first = field[0] == '-' ? 1 : 0;
+  if (first == field.size()) return false;
+  for (std::size_t k = first; k < field.size(); ++k) {
+    if (field[k] < '0' || field[k] > '9') return false;
+  }
+  errno = 0;
+  const long long parsed = std::strtoll(field.c_str(), nullptr, 10);
+  if (errno == ERANGE) return false;
+  *value = static_cast<std::int64_t>(parsed);
+  return true;
+}
+
+void checkFieldCount(const std::string& path, const DataLine& line, std::size_t count,
+                     const std::vector<std::size_t>& allowed, const char* layout) {
+  for (const std::size_t n : allowed) {
+    if (count == n) return;
+  }
+  throw ParseError(
+      path, line.number,
+      "expected " + std::string(layout) + ", got " + std::to_string(count) + " columns");
+}
+
+SO3 rotationFromQuaternion(const std::string& path, const DataLine& line, double w, double x,
+                           double y, double z, double tolerance) {
+  const Eigen::Quaterniond q(w, x, y, z);
+  const double norm = q.norm();
+  if (!(std::abs(norm - 1.0) <= tolerance)) {
+    throw ParseError(path, line.number,
+                     "quaternion norm " + formatNumber(norm) + " is not 1 (tolerance " +
+                         formatNumber(tolerance) + ")");
+  }
+  return SO3(q);
+}
+
+void checkTimeOrder(const std::string& path, const DataLine& line, double t, double previous_t) {
+  if (t < previous_t) {
+    throw ParseError(path, line.number,
+                     "timestamp " + formatNumber(t) + " goes backwards (previous " +
+                         formatNumber(previous_t) + ")");
+  }
+}
+
+void checkNotEmpty(const std::string& path, const std::vector<DataLine>& lines) {
+  if (lines.empty()) throw ParseError(path, 0, "no data line (empty file)");
+}
+
+void useFullPrecision(std::ostream& os) { os.precision(std::numeric_limits<double>::max_digits10); }
+
+void writeTumPose(std::ostream& os, const SE3& T) {
+  const Vector3& t = T.translation();
+  const Eigen::Quaterniond& q = T.quaternion();
+  os << t.x() << ' ' << t.y() << ' ' << t.z() << ' ' << q.x() << ' ' << q.y() << ' ' << q.z() << ' '
+     << q.w();
+}
+
+}  // namespace lcl::io::detail

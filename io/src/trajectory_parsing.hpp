@@ -1,0 +1,55 @@
+#pragma once
+// Private helpers shared by the trajectory, SCR, SGLoc and loop-closure readers: data lines,
+// strict number parsing, quaternion checks and time order, each raising ParseError with
+// `file:line: problem`.
+
+#include <cstddef>
+#include <cstdint>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "lcl/core/se3.hpp"
+
+namespace lcl::io::detail {
+
+/// A line of a text file that holds data (not blank, not a `#` comment), with its 1-based number.
+struct DataLine {
+  std::size_t number = 0;
+  std::string text;
+};
+
+/// All data lines of `path`. Throws lcl::Error if the file cannot be opened.
+std::vector<DataLine> readDataLines(const std::string& path);
+
+/// Splits on white space, or on `separator` (surrounding white space trimmed) if it is not ' '.
+std::vector<std::string> splitFields(const std::string& text, char separator = ' ');
+
+/// Parses every field as a finite double; throws ParseError naming the field and its column.
+std::vector<double> parseNumbers(const std::string& path, const DataLine& line,
+                                 const std::vector<std::string>& fields);
+
+/// Parses a field made only of decimal digits (optionally a leading '-') as int64.
+bool parseInteger(const std::string& field, std::int64_t* value);
+
+/// Throws ParseError unless `fields` has one of the `allowed` counts.
+void checkFieldCount(const std::string& path, const DataLine& line, std::size_t count,
+                     const std::vector<std::size_t>& allowed, const char* layout);
+
+/// Unit rotation from a quaternion (w, x, y, z); ParseError if | ||q|| - 1 | > tolerance.
+SO3 rotationFromQuaternion(const std::string& path, const DataLine& line, double w, double x,
+                           double y, double z, double tolerance);
+
+/// Throws ParseError if `t` is smaller than `previous_t` (timestamps going backwards).
+void checkTimeOrder(const std::string& path, const DataLine& line, double t, double previous_t);
+
+/// Throws ParseError (line 0) if `lines` is empty.
+void checkNotEmpty(const std::string& path, const std::vector<DataLine>& lines);
+
+/// Sets 17 significant digits on `os`.
+void useFullPrecision(std::ostream& os);
+
+/// `tx ty tz qx qy qz qw` of `T` (TUM column order), at the stream's precision.
+void writeTumPose(std::ostream& os, const SE3& T);
+
+}  // namespace lcl::io::detail

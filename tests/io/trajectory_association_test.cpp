@@ -1,0 +1,122 @@
+// Association by time, explicit extrinsics and loop-closure files.
+#include <gtest/gtest.h>
+
+#include "lcl/core/exceptions.hpp"
+#include "lcl/io/association.hpp"
+#include "lcl/io/extrinsics.hpp"
+#include "lcl/io/loops.hpp"
+#include "trajectory_test_util.hpp"
+
+namespace lcl::io {
+namespace {
+
+using Pairs = std::vector<std::pair<std::size_t, std::size_t>>;
+using testing_util::samplePose;
+using testing_util::writeTempFile;
+
+TEST(AssociateByTime, PairsNearestWithinTolerance) {
+  const std::vector<double> a = {0.0, 0.1, 0.2, 0.3, 0.4};
+  const std::vector<double> b = {0.005, 0.098, 0.25, 0.31, 0.9};
+  AssociationParams params;
+  params.max_time_difference_s = 0.015;
+  EXPECT_EQ(associateByTime(a, b, params), (Pairs{{0, 0}, {1, 1}, {3, 3}}));
+}
+
+TEST(AssociateByTime, NeverPairsByIndex) {
+  // b starts three frames later: row k of a is row k - 3 of b.
+  const std::vector<double> a = {0.0, 0.1, 0.2, 0.3, 0.4, 0.5};
+  const std::vector<double> b = {0.3, 0.4, 0.5, 0.6};
+  EXPECT_EQ(associateByTime(a, b), (Pairs{{3, 0}, {4, 1}, {5, 2}}));
+}
+
+TEST(AssociateByTime, KeepsOnlyTheNearestWhenSeveralPickOneAndStaysMonotone) {
+  // a runs at twice b's rate: 0.00, 0.05, 0.10 all pick b = 0.0 or 0.1.
+  const std::vector<double> a = {0.0, 0.049, 0.1, 0.151, 0.2};
+  const std::vector<double> b = {0.0, 0.1, 0.2};
+  AssociationParams params;
+  params.max_time_difference_s = 0.06;
+  const Pairs pairs = associateByTime(a, b, params);
+  EXPECT_EQ(pairs, (Pairs{{0, 0}, {2, 1}, {4, 2}}));
+  for (std::size_t k = 1; k < pairs.size(); ++k) {
+    EXPECT_LT(pairs[k - 1].first, pairs[k].first);
+    EXPECT_LT(pairs[k - 1].second, pairs[k].second);
+  }
+}
+
+TEST(AssociateByTime, RejectsUnsortedInputAndBadTolerance) {
+  EXPECT_THROW(associateByTime({0.0, 0.2, 0.1}, {0.0}), InvalidArgument);
+  EXPECT_THROW(associateByTime({0.0}, {0.0, std::nan("")}), InvalidArgument);
+  AssociationParams params;
+  params.max_time_difference_s = -1.0;
+  EXPECT_THROW(associateByTime({0.0}, {0.0}, params), InvalidArgument);
+  EXPECT_TRUE(associateByTime({0.0}, {}).empty());
+}
+
+TEST(Extrinsics, WorldFromOdomMapsFirstPoseOntoGroundTruth) {
+  Trajectory odom;
+  for (int k = 0; k < 5; ++k) odom.push_back({0.1 * k, samplePose(k)});
+  const SE3 T_world_first = samplePose(9);
+  const SE3 T_world_odom = worldFromOdomByFirstPose(T_world_first, odom);
+  const Trajectory world = applyWorldFromOdom(T_world_odom, odom);
+  EXPECT_TRUE(world[0].T_world_body.isApprox(T_world_first, 1e-12));
+  // Relative motion is unchanged.
+  EXPECT_TRUE(world[1]
+                  .T_world_body.between(world[4].T_world_body)
+                  .isApprox(odom[1].T_world_body.between(odom[4].T_world_body), 1e-9));
+  EXPECT_THROW(worldFromOdomByFirstPose(T_world_first, {}), InvalidArgument);
+}
+
+TEST(Extrinsics, BodyExtrinsicIsComposedOnTheRight) {
+  const Trajectory slam = {{0.0, samplePose(2)}};
+  const SE3 T_bodySlam_bodyScr(SO3::Exp(Vector3(0.1, 0, 0)), Vector3(0, 0, 1));
+  const Trajectory scr_frame = applyBodyExtrinsic(slam, T_bodySlam_bodyScr);
+  const Vector3 p_scr(1, 2, 3);
+  EXPECT_TRUE((scr_frame[0].T_world_body * p_scr)
+                  .isApprox(slam[0].T_world_body * (T_bodySlam_bodyScr * p_scr), 1e-12));
+}
+
+TEST(Extrinsics, PinSlamNcltBodyIsXMinusYMinusZPlusOffset) {
+  const SE3 T_ncltBody_pinBody = ncltBodyFromPinSlamBody();
+  const Vector3 p_nclt(1.0, 2.0, 3.0);
+  const Vector3 p_pin = T_ncltBody_pinBody.inverse() * p_nclt;
+  EXPECT_TRUE(p_pin.isApprox(Vector3(1.0, -2.0, -3.0 + 0.957), 1e-12)) << p_pin.transpose();
+}
+
+TEST(LoopClosures, ReadsEdgesAndPermutesInformation) {
+  // Information diagonal in g2o order [tx ty tz rx ry rz] = [1 2 3 10 20 30], plus one
+  // translation-rotation coupling (tx, rx) = 0.5.
+  const std::string path = writeTempFile(
+      "loops.g2o",
+      "VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\n"
+      "EDGE_SE3:QUAT 12 480 1 2 3 0 0 0 1  1 0 0 0.5 0 0  2 0 0 0 0  3 0 0 0  10 0 0  20 0  30\n");
+  const std::vector<LoopClosure> loops = readLoopClosures(path);
+  ASSERT_EQ(loops.size(), 1u);
+  EXPECT_EQ(loops[0].i, 12u);
+  EXPECT_EQ(loops[0].j, 480u);
+  EXPECT_EQ(loops[0].T_i_j.translation(), Vector3(1, 2, 3));
+  const Vector6 diagonal = loops[0].information.diagonal();
+  EXPECT_EQ(diagonal, (Vector6() << 10, 20, 30, 1, 2, 3).finished());  // [omega; v]
+  EXPECT_EQ(loops[0].information(0, 3), 0.5);
+  EXPECT_EQ(loops[0].information(3, 0), 0.5);
+}
+
+TEST(LoopClosures, RejectsBadLines) {
+  const std::string info = " 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 1\n";
+  EXPECT_THROW(readLoopClosures(writeTempFile("l1.g2o", "EDGE_SE3:QUAT 1 2 0 0 0 0 0 0 1\n")),
+               ParseError);
+  EXPECT_THROW(readLoopClosures(writeTempFile("l2.g2o", "EDGE_SE3:QUAT 1 1 0 0 0 0 0 0 1" + info)),
+               ParseError);
+  EXPECT_THROW(readLoopClosures(writeTempFile("l3.g2o", "EDGE_SE3:QUAT -1 2 0 0 0 0 0 0 1" + info)),
+               ParseError);
+  EXPECT_THROW(readLoopClosures(writeTempFile("l4.g2o", "EDGE_SE2 1 2 0 0 0\n")), ParseError);
+  EXPECT_THROW(readLoopClosures(writeTempFile(
+                   "l5.g2o",
+                   "EDGE_SE3:QUAT 1 2 0 0 0 0 0 0 1 -1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 1\n")),
+               ParseError);
+  EXPECT_THROW(readLoopClosures(writeTempFile("l6.g2o", "EDGE_SE3:QUAT 1 2 0 0 0 0 0 0 2" + info)),
+               ParseError);
+  EXPECT_TRUE(readLoopClosures(writeTempFile("l7.g2o", "")).empty());
+}
+
+}  // namespace
+}  // namespace lcl::io

@@ -1,0 +1,236 @@
+// Readers and writers of TUM, KITTI, NCLT and HeLiPR trajectories: round trips, format
+// detection and every rejected input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "lcl/core/exceptions.hpp"
+#include "lcl/io/nclt.hpp"
+#include "lcl/io/trajectory.hpp"
+#include "trajectory_test_util.hpp"
+
+namespace lcl::io {
+namespace {
+
+using testing_util::samplePose;
+using testing_util::tempPath;
+using testing_util::writeTempFile;
+
+Trajectory sampleTrajectory(int n, double t0 = 1.5) {
+  Trajectory trajectory;
+  for (int k = 0; k < n; ++k) trajectory.push_back({t0 + 0.1 * k + 1e-13 * k, samplePose(k)});
+  return trajectory;
+}
+
+void expectSameTrajectory(const Trajectory& a, const Trajectory& b, double time_tol,
+                          double pose_tol) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_NEAR(a[k].t, b[k].t, time_tol) << "pose " << k;
+    EXPECT_TRUE(a[k].T_world_body.isApprox(b[k].T_world_body, pose_tol))
+        << "pose " << k << ": " << a[k].T_world_body << " vs " << b[k].T_world_body;
+  }
+}
+
+// The message of the ParseError that reading `path` raises.
+std::string parseErrorOf(const std::string& path, const TrajectoryReadOptions& options = {}) {
+  try {
+    readTrajectory(path, options);
+  } catch (const ParseError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no ParseError for " << path;
+  return "";
+}
+
+TEST(TrajectoryFormats, TumRoundTripIsExact) {
+  const Trajectory written = sampleTrajectory(20);
+  const std::string path = tempPath("roundtrip.tum");
+  writeTrajectory(path, written, TrajectoryFormat::kTum);
+  const Trajectory read = readTrajectory(path);
+  ASSERT_EQ(read.size(), written.size());
+  for (std::size_t k = 0; k < read.size(); ++k) {
+    EXPECT_EQ(read[k].t, written[k].t) << "17 digits must round-trip a double exactly";
+    EXPECT_EQ(read[k].T_world_body.translation(), written[k].T_world_body.translation());
+  }
+  expectSameTrajectory(read, written, 0.0, 1e-15);
+}
+
+TEST(TrajectoryFormats, KittiRoundTripWithTimesFile) {
+  const Trajectory written = sampleTrajectory(15);
+  const std::string path = tempPath("roundtrip.kitti");
+  const std::string times = tempPath("roundtrip_times.txt");
+  writeTrajectory(path, written, TrajectoryFormat::kKitti);
+  writeTimes(times, written);
+  TrajectoryReadOptions options;
+  options.kitti_times_path = times;
+  EXPECT_EQ(detectTrajectoryFormat(path), TrajectoryFormat::kKitti);
+  expectSameTrajectory(readTrajectory(path, options), written, 0.0, 1e-14);
+}
+
+TEST(TrajectoryFormats, KittiWithoutTimesUsesFramePeriod) {
+  const std::string path = tempPath("no_times.kitti");
+  writeTrajectory(path, sampleTrajectory(4), TrajectoryFormat::kKitti);
+  TrajectoryReadOptions options;
+  options.kitti_frame_period_s = 0.25;
+  const Trajectory read = readTrajectory(path, options);
+  ASSERT_EQ(read.size(), 4u);
+  EXPECT_DOUBLE_EQ(read[3].t, 0.75);
+}
+
+TEST(TrajectoryFormats, NcltRotationIsRzRyRx) {
+  const double roll = 0.1, pitch = -0.2, yaw = 2.5;
+  const Matrix3 expected =
+      (Eigen::AngleAxisd(yaw, Vector3::UnitZ()) * Eigen::AngleAxisd(pitch, Vector3::UnitY()) *
+       Eigen::AngleAxisd(roll, Vector3::UnitX()))
+          .toRotationMatrix();
+  EXPECT_TRUE(ncltRotation(roll, pitch, yaw).matrix().isApprox(expected, 1e-14));
+  // A yaw of +90 deg turns the body x axis onto world y.
+  EXPECT_TRUE((ncltRotation(0, 0, M_PI / 2) * Vector3::UnitX()).isApprox(Vector3::UnitY(), 1e-14));
+  EXPECT_TRUE(
+      ncltRollPitchYaw(ncltRotation(roll, pitch, yaw)).isApprox(Vector3(roll, pitch, yaw), 1e-12));
+}
+
+TEST(TrajectoryFormats, NcltReadsMicrosecondsAndRoundTrips) {
+  const std::string path =
+      writeTempFile("a.csv",
+                    "1327250114805761,75.452791,108.025692,-3.298801,-0.0168,0.0115,-0.3037\n"
+                    "1327250115005766,75.5,108.0,-3.3,-0.0167,0.0103,-0.3036\n");
+  EXPECT_EQ(detectTrajectoryFormat(path), TrajectoryFormat::kNclt);
+  const Trajectory read = readTrajectory(path);
+  ASSERT_EQ(read.size(), 2u);
+  EXPECT_NEAR(read[0].t, 1327250114.805761, 1e-6);
+  EXPECT_TRUE(
+      read[0].T_world_body.rotation().isApprox(ncltRotation(-0.0168, 0.0115, -0.3037), 1e-14));
+  EXPECT_EQ(read[0].T_world_body.translation(), Vector3(75.452791, 108.025692, -3.298801));
+
+  const std::string copy = tempPath("copy.csv");
+  writeTrajectory(copy, read, TrajectoryFormat::kNclt);
+  expectSameTrajectory(readTrajectory(copy), read, 1e-6, 1e-12);
+}
+
+TEST(TrajectoryFormats, HeliprNanosecondsDetectedAndRoundTrip) {
+  const std::string path =
+      writeTempFile("helipr.txt",
+                    "1692673500123456789 1.0 2.0 3.0 0 0 0 1\n"
+                    "1692673500223456789 1.5 2.0 3.0 0 0 0.0499792 0.9987503\n");
+  EXPECT_EQ(detectTrajectoryFormat(path), TrajectoryFormat::kHelipr);
+  const Trajectory read = readTrajectory(path);
+  ASSERT_EQ(read.size(), 2u);
+  EXPECT_NEAR(read[0].t, 1692673500.123456789, 1e-6);
+  EXPECT_NEAR(read[1].t - read[0].t, 0.1, 1e-6);
+  const std::string copy = tempPath("helipr_copy.txt");
+  writeTrajectory(copy, read, TrajectoryFormat::kHelipr);
+  expectSameTrajectory(readTrajectory(copy), read, 1e-6, 1e-12);
+  // Overridable: the same file read as TUM keeps the raw number as seconds.
+  TrajectoryReadOptions as_tum;
+  as_tum.format = TrajectoryFormat::kTum;
+  EXPECT_NEAR(readTrajectory(path, as_tum)[0].t, 1.692673500123456789e18, 1e3);
+}
+
+TEST(TrajectoryFormats, DetectsTumAndScrColumns) {
+  EXPECT_EQ(detectTrajectoryFormat(writeTempFile("d.tum", "# t x y z\n0.5 1 2 3 0 0 0 1\n")),
+            TrajectoryFormat::kTum);
+  EXPECT_EQ(detectTrajectoryFormat(writeTempFile("d.scr", "0.5 1 2 3 0 0 0 1 0.5 0.3 100\n")),
+            TrajectoryFormat::kTum);
+  EXPECT_THROW(detectTrajectoryFormat(writeTempFile("d.bad", "1 2 3 4 5\n")), ParseError);
+}
+
+TEST(TrajectoryFormats, FormatNamesRoundTrip) {
+  for (const auto f : {TrajectoryFormat::kAuto, TrajectoryFormat::kTum, TrajectoryFormat::kKitti,
+                       TrajectoryFormat::kNclt, TrajectoryFormat::kHelipr}) {
+    EXPECT_EQ(parseTrajectoryFormat(toString(f)), f);
+  }
+  EXPECT_THROW(parseTrajectoryFormat("euroc"), InvalidArgument);
+}
+
+TEST(TrajectoryFormats, FourDecimalQuaternionIsNormalized) {
+  // PIN-SLAM keeps 4 decimals: this quaternion has norm 1.00004.
+  const std::string path =
+      writeTempFile("pin.tum", "0.0 1.0 2.0 3.0 0.0123 -0.4567 0.0089 0.8895\n");
+  const Trajectory read = readTrajectory(path);
+  EXPECT_NEAR(read[0].T_world_body.quaternion().norm(), 1.0, 1e-15);
+  EXPECT_NEAR(read[0].T_world_body.quaternion().y(),
+              -0.4567 / Eigen::Vector4d(0.0123, -0.4567, 0.0089, 0.8895).norm(), 1e-15);
+}
+
+TEST(TrajectoryFormats, RejectsQuaternionFarFromUnit) {
+  const std::string message =
+      parseErrorOf(writeTempFile("q.tum", "0 0 0 0 0 0 0 1\n0.1 0 0 0 0 0 0.1 1.05\n"));
+  EXPECT_NE(message.find("q.tum:2: quaternion norm"), std::string::npos) << message;
+}
+
+TEST(TrajectoryFormats, RejectsWrongColumnCount) {
+  const std::string message =
+      parseErrorOf(writeTempFile("cols.tum", "0 0 0 0 0 0 0 1\n0.1 0 0 0 0 0 1\n"));
+  EXPECT_NE(message.find("cols.tum:2: expected 8 columns"), std::string::npos) << message;
+  TrajectoryReadOptions nclt;
+  nclt.format = TrajectoryFormat::kNclt;
+  EXPECT_NE(parseErrorOf(writeTempFile("cols.csv", "1,2,3,4,5,6\n"), nclt).find("cols.csv:1"),
+            std::string::npos);
+}
+
+TEST(TrajectoryFormats, RejectsNanInfAndText) {
+  EXPECT_NE(parseErrorOf(writeTempFile("nan.tum", "0 nan 0 0 0 0 0 1\n"))
+                .find("nan.tum:1: column 2 'nan' is not finite"),
+            std::string::npos);
+  EXPECT_NE(parseErrorOf(writeTempFile("inf.tum", "0 0 0 0 0 0 0 1\n1 0 inf 0 0 0 0 1\n"))
+                .find("inf.tum:2:"),
+            std::string::npos);
+  EXPECT_NE(
+      parseErrorOf(writeTempFile("txt.tum", "0 0 0 0 0 0 0 1x\n")).find("'1x' is not a number"),
+      std::string::npos);
+}
+
+TEST(TrajectoryFormats, RejectsTimestampsGoingBackwards) {
+  const std::string message = parseErrorOf(
+      writeTempFile("back.tum", "1.0 0 0 0 0 0 0 1\n# comment\n\n0.5 0 0 0 0 0 0 1\n"));
+  EXPECT_NE(message.find("back.tum:4: timestamp 0.5 goes backwards"), std::string::npos) << message;
+  // Equal stamps are not backwards.
+  EXPECT_EQ(readTrajectory(writeTempFile("eq.tum", "1 0 0 0 0 0 0 1\n1 0 0 0 0 0 0 1\n")).size(),
+            2u);
+}
+
+TEST(TrajectoryFormats, RejectsEmptyAndCommentOnlyFiles) {
+  EXPECT_NE(parseErrorOf(writeTempFile("empty.tum", "")).find("empty.tum:0: no data line"),
+            std::string::npos);
+  EXPECT_THROW(readTrajectory(writeTempFile("comments.tum", "# only\n\n")), ParseError);
+}
+
+TEST(TrajectoryFormats, MissingFileIsAnErrorNamingIt) {
+  try {
+    readTrajectory(tempPath("does_not_exist.tum"));
+    FAIL() << "no exception";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("does_not_exist.tum"), std::string::npos);
+  }
+}
+
+TEST(TrajectoryFormats, RejectsKittiTimesOfWrongCountAndNonRotation) {
+  const std::string path = tempPath("count.kitti");
+  writeTrajectory(path, sampleTrajectory(3), TrajectoryFormat::kKitti);
+  TrajectoryReadOptions options;
+  options.kitti_times_path = writeTempFile("count_times.txt", "0\n0.1\n");
+  EXPECT_THROW(readTrajectory(path, options), ParseError);
+  EXPECT_NE(parseErrorOf(writeTempFile("scaled.kitti", "2 0 0 0 0 2 0 0 0 0 2 0\n"))
+                .find("not a rotation"),
+            std::string::npos);
+}
+
+TEST(TrajectoryFormats, RejectsBadOptionsAndAutoWriter) {
+  TrajectoryReadOptions options;
+  options.kitti_frame_period_s = 0.0;
+  EXPECT_THROW(options.validate(), InvalidArgument);
+  EXPECT_THROW(writeTrajectory(tempPath("x.txt"), sampleTrajectory(1), TrajectoryFormat::kAuto),
+               InvalidArgument);
+}
+
+TEST(TrajectoryFormats, FailedWriteLeavesNothingBehind) {
+  const std::string path = ::testing::TempDir() + "no_such_dir_lcl/out.tum";
+  EXPECT_THROW(writeTrajectory(path, sampleTrajectory(2), TrajectoryFormat::kTum), Error);
+  EXPECT_FALSE(testing_util::fileExists(path));
+  EXPECT_FALSE(testing_util::fileExists(path + ".tmp"));
+}
+
+}  // namespace
+}  // namespace lcl::io
