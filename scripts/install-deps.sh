@@ -7,6 +7,7 @@ packages=(
   cmake ninja-build g++ clang-format
   libeigen3-dev        # core
   libsuitesparse-dev   # backend: CHOLMOD
+  libopenblas0-serial  # backend: an optimized single-threaded BLAS for CHOLMOD's supernodes
   libceres-dev         # backend: Ceres adapter and reference solver
   libyaml-cpp-dev      # io: YAML configs
   libcli11-dev         # apps: command line

@@ -8,5 +8,8 @@
 namespace lcl::apps {
 
 void addOptimizeCommand(CLI::App& app);
+void addFuseCommand(CLI::App& app);
+void addEvalCommand(CLI::App& app);
+void addSynthCommand(CLI::App& app);
 
 }  // namespace lcl::apps

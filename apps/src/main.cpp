@@ -9,6 +9,9 @@ int main(int argc, char** argv) {
   CLI::App app{"lcl: loosely coupled LiDAR localization (SLAM + scene coordinate regression)"};
   app.require_subcommand(1);
   lcl::apps::addOptimizeCommand(app);
+  lcl::apps::addFuseCommand(app);
+  lcl::apps::addEvalCommand(app);
+  lcl::apps::addSynthCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,1 +1,8 @@
 # tests of the frontends module
+lcl_add_test(lcl_frontends_tests
+  SOURCES
+    anchor_test.cpp
+    strategies_test.cpp
+    fusion_pipeline_test.cpp
+    strategy_config_test.cpp
+  LIBS lcl::frontends)

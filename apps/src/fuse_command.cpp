@@ -1,0 +1,242 @@
+// `lcl fuse`: the paper's loosely coupled fusion of SLAM odometry and SCR poses from files.
+//
+//   1. read the SLAM trajectory (frames), the SCR poses (associated to frames by time), the
+//      optional ground truth and loop closures, and the configuration;
+//   2. run the FusionPipeline frame by frame (progress on stderr);
+//   3. measure SLAM, SCR and fused against the ground truth (if given), print a table laid out
+//      as the paper's Table 1;
+//   4. write fused.tum, fused.kitti, metrics.json and trajectory.png into a staging folder and
+//      move them into --out only when all of them are written.
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "commands.hpp"
+#include "lcl/core/exceptions.hpp"
+#include "lcl/eval/json.hpp"
+#include "lcl/eval/metrics.hpp"
+#include "lcl/eval/plot.hpp"
+#include "lcl/frontends/fusion_pipeline.hpp"
+#include "lcl/frontends/strategies/strategy_config.hpp"
+#include "lcl/io/association.hpp"
+#include "lcl/io/loops.hpp"
+#include "lcl/io/scr_poses.hpp"
+#include "lcl/io/trajectory.hpp"
+
+namespace lcl::apps {
+namespace {
+
+namespace fs = std::filesystem;
+using frontends::ScrMeasurement;
+
+struct FuseOptions {
+  std::string slam, scr, gt, loops, config, out;
+  std::string strategy;  // empty: the config's
+  int interval = 0;      // 0: the config's
+  std::string anchor;    // empty: the config's
+  bool no_gate = false;
+};
+
+struct FuseInputs {
+  io::Trajectory slam;
+  std::vector<std::optional<ScrMeasurement>> scr_by_frame;
+  io::Trajectory scr_trajectory;
+  std::optional<io::Trajectory> gt;
+  std::vector<io::LoopClosure> loops;
+};
+
+FuseInputs readInputs(const FuseOptions& o) {
+  FuseInputs in;
+  in.slam = io::readTrajectory(o.slam);
+  const std::vector<io::ScrObservation> scr = io::readScrPoses(o.scr);
+  in.scr_trajectory = io::toTrajectory(scr);
+  in.scr_by_frame.resize(in.slam.size());
+  for (const auto& [frame, k] :
+       io::associateByTime(io::timesOf(in.slam), io::timesOf(in.scr_trajectory))) {
+    ScrMeasurement m{scr[k].T_world_body, std::nullopt};
+    if (scr[k].fit) {
+      m.fit = ScrFit{{},
+                     std::max(scr[k].fit->inlier_ratio, 1e-3),
+                     scr[k].fit->inlier_rmse,
+                     static_cast<int>(scr[k].fit->num_points)};
+    }
+    in.scr_by_frame[frame] = m;
+  }
+  if (!o.gt.empty()) in.gt = io::readTrajectory(o.gt);
+  if (!o.loops.empty()) in.loops = io::readLoopClosures(o.loops);
+  return in;
+}
+
+frontends::FusionConfig makeConfig(const FuseOptions& o) {
+  frontends::FusionConfig c =
+      o.config.empty() ? frontends::FusionConfig{} : frontends::loadFusionConfig(o.config);
+  if (!o.strategy.empty()) c.strategy = frontends::parseStrategyKind(o.strategy);
+  if (o.interval > 0) c.interval_frames = o.interval;
+  if (o.anchor == "gt-first") c.fusion.anchor_mode = frontends::AnchorMode::kGroundTruthFirst;
+  if (o.anchor == "estimate") c.fusion.anchor_mode = frontends::AnchorMode::kEstimate;
+  if (o.no_gate) c.gate_enabled = false;
+  c.validate();
+  return c;
+}
+
+/// The ground-truth pose at the first SLAM frame's time (for --anchor gt-first).
+SE3 groundTruthAtFirstFrame(const FuseInputs& in) {
+  if (!in.gt) throw InvalidArgument("--anchor gt-first needs --gt");
+  const auto pairs = io::associateByTime({in.slam.front().t}, io::timesOf(*in.gt));
+  if (pairs.empty()) {
+    throw InvalidArgument(
+        "--anchor gt-first: no ground-truth pose within 0.02 s of the first "
+        "SLAM frame (t = " +
+        std::to_string(in.slam.front().t) + " s)");
+  }
+  return (*in.gt)[pairs.front().second].T_world_body;
+}
+
+double percentile(std::vector<double> values, double q) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const auto k = static_cast<std::size_t>(q * static_cast<double>(values.size() - 1) + 0.5);
+  return values[std::min(k, values.size() - 1)];
+}
+
+eval::JsonObject metricsJson(const eval::Metrics& m) {
+  eval::JsonObject o;
+  o.add("ate_m", m.ate_m.mean)
+      .add("are_deg", m.are_deg.mean)
+      .add("rte_pct_100m", m.rpe_100m.translation_percent)
+      .add("rre_deg_100m", m.rpe_100m.rotation_deg_per_100m)
+      .add("end_point_m", m.end_point_error_m)
+      .add("associated_poses", m.associated_poses);
+  return o;
+}
+
+void printTable(const eval::Metrics& scr, const eval::Metrics& slam, const eval::Metrics& fused) {
+  std::printf("%-8s | %9s %9s | %11s %11s %14s\n", "Methods", "ATE", "ARE", "ATE/100m", "ARE/100m",
+              "End Point Err");
+  auto row = [](const char* name, const eval::Metrics& m) {
+    std::printf("%-8s | %8.3fm %8.3f° | %10.3f%% %8.3f°/100m %12.3fm\n", name, m.ate_m.mean,
+                m.are_deg.mean, m.rpe_100m.translation_percent, m.rpe_100m.rotation_deg_per_100m,
+                m.end_point_error_m);
+  };
+  row("SCR", scr);
+  row("SLAM", slam);
+  row("fused", fused);
+}
+
+void runFuse(const FuseOptions& o) {
+  const FuseInputs in = readInputs(o);
+  const frontends::FusionConfig config = makeConfig(o);
+  std::optional<SE3> first;
+  if (config.fusion.anchor_mode == frontends::AnchorMode::kGroundTruthFirst) {
+    first = groundTruthAtFirstFrame(in);
+  }
+  frontends::FusionPipeline pipeline(
+      config.fusion, frontends::makeStrategy(config),
+      [&](std::size_t frame) { return in.scr_by_frame[frame]; }, first);
+  pipeline.setLogger(
+      [](const std::string& line) { std::fprintf(stderr, "lcl fuse: %s\n", line.c_str()); });
+  for (const io::LoopClosure& loop : in.loops) {
+    pipeline.addLoopClosure(loop.i, loop.j, loop.T_i_j, loop.information);
+  }
+  for (const io::StampedPose& frame : in.slam) pipeline.addFrame(frame.T_world_body);
+  const frontends::FusionResult result = pipeline.finish();
+  const frontends::FusionSummary& s = result.summary;
+
+  io::Trajectory fused(in.slam.size());
+  for (std::size_t i = 0; i < fused.size(); ++i) fused[i] = {in.slam[i].t, result.T_world_body[i]};
+
+  eval::JsonObject json;
+  json.add("strategy", frontends::toString(config.strategy))
+      .add("frames", s.frames)
+      .add("scr_queries", s.scr_queries)
+      .add("scr_priors_inserted", s.scr_priors_inserted)
+      .add("scr_priors_retracted", s.scr_priors_retracted)
+      .add("scr_priors_final", s.prior_frames.size())
+      .add("loop_closures", s.loop_closures);
+  eval::JsonObject rejections;
+  for (const auto& [name, count] : s.rejections) rejections.add(name, count);
+  json.add("rejections", rejections);
+  eval::PlotLayers layers;
+  layers.fused = eval::positionsOf(fused);
+  for (std::size_t frame : s.prior_frames)
+    layers.highlighted.push_back(fused[frame].T_world_body.translation());
+  if (in.gt) {
+    eval::MetricsParams world;  // globally referenced: no alignment
+    eval::MetricsParams first_pose;
+    first_pose.alignment = eval::Alignment::kFirstPose;
+    const eval::Metrics slam_m = eval::computeMetrics(in.slam, *in.gt, first_pose);
+    const eval::Metrics scr_m = eval::computeMetrics(in.scr_trajectory, *in.gt, world);
+    const eval::Metrics fused_m = eval::computeMetrics(fused, *in.gt, world);
+    json.add("slam", metricsJson(slam_m))
+        .add("scr", metricsJson(scr_m))
+        .add("fused", metricsJson(fused_m));
+    printTable(scr_m, slam_m, fused_m);
+    layers.ground_truth = eval::positionsOf(*in.gt);
+    io::Trajectory slam_world = in.slam;
+    for (io::StampedPose& p : slam_world) p.T_world_body = slam_m.T_gt_est * p.T_world_body;
+    layers.slam = eval::positionsOf(slam_world);
+  } else {
+    io::Trajectory slam_world = in.slam;
+    for (io::StampedPose& p : slam_world) p.T_world_body = s.T_world_odom * p.T_world_body;
+    layers.slam = eval::positionsOf(slam_world);
+  }
+  layers.scr_points = eval::positionsOf(in.scr_trajectory);
+  eval::JsonObject timing;
+  timing.add("total_s", s.total_s)
+      .add("frame_ms_p50", percentile(s.frame_ms, 0.5))
+      .add("frame_ms_p99", percentile(s.frame_ms, 0.99));
+  json.add("timing", timing);
+  std::printf(
+      "frames %zu, SCR queries %zu (%.2f %%), priors %zu inserted, %zu retracted; "
+      "%.3f s total, %.4f / %.4f ms per frame (p50 / p99)\n",
+      s.frames, s.scr_queries,
+      100.0 * static_cast<double>(s.scr_queries) / static_cast<double>(s.frames),
+      s.scr_priors_inserted, s.scr_priors_retracted, s.total_s, percentile(s.frame_ms, 0.5),
+      percentile(s.frame_ms, 0.99));
+
+  // Everything goes to a staging folder first; only complete outputs reach --out.
+  fs::create_directories(o.out);
+  const fs::path staging = fs::path(o.out) / ".lcl-fuse-staging";
+  fs::remove_all(staging);
+  fs::create_directories(staging);
+  const char* names[] = {"fused.tum", "fused.kitti", "metrics.json", "trajectory.png"};
+  try {
+    io::writeTrajectory((staging / names[0]).string(), fused, io::TrajectoryFormat::kTum);
+    io::writeTrajectory((staging / names[1]).string(), fused, io::TrajectoryFormat::kKitti);
+    eval::writeJsonFile((staging / names[2]).string(), json);
+    eval::PlotOptions plot;
+    plot.title = std::string("lcl fuse --strategy ") + frontends::toString(config.strategy);
+    eval::writeTopViewPlot((staging / names[3]).string(), layers, plot);
+    for (const char* name : names) fs::rename(staging / name, fs::path(o.out) / name);
+  } catch (...) {
+    fs::remove_all(staging);
+    throw;
+  }
+  fs::remove_all(staging);
+}
+
+}  // namespace
+
+void addFuseCommand(CLI::App& app) {
+  auto options = std::make_shared<FuseOptions>();
+  CLI::App* cmd = app.add_subcommand("fuse", "fuse SLAM odometry with SCR poses (paper's LCL)");
+  cmd->add_option("--slam", options->slam, "SLAM trajectory (TUM/KITTI/NCLT), T_odom_body")
+      ->required();
+  cmd->add_option("--scr", options->scr, "SCR poses (TUM + optional fit columns)")->required();
+  cmd->add_option("--gt", options->gt, "ground truth, for metrics and --anchor gt-first");
+  cmd->add_option("--loops", options->loops, "loop closures (g2o EDGE_SE3:QUAT, frame indices)");
+  cmd->add_option("--config", options->config, "YAML configuration (config/fusion.yaml)");
+  cmd->add_option("--strategy", options->strategy, "dense|interval|turning|uncertainty|none")
+      ->check(CLI::IsMember({"dense", "interval", "turning", "uncertainty", "none"}));
+  cmd->add_option("--interval", options->interval, "N of the interval strategy")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--anchor", options->anchor, "world frame: estimate (default) | gt-first")
+      ->check(CLI::IsMember({"estimate", "gt-first"}));
+  cmd->add_flag("--no-gate", options->no_gate, "disable the Mahalanobis gate");
+  cmd->add_option("--out", options->out, "output folder")->required();
+  cmd->callback([options] { runFuse(*options); });
+}
+
+}  // namespace lcl::apps

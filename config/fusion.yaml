@@ -1,0 +1,65 @@
+# lcl fuse: default configuration (every key shown with its default; docs/strategies.md).
+# Units: metres, radians, frames. `lcl fuse --strategy/--interval/--anchor/--no-gate` override.
+strategy: dense            # dense | interval | turning | uncertainty | none
+
+odometry:                  # BetweenFactor noise per frame, [omega; v] tangent
+  rotation_sigma_rad: 0.002
+  translation_sigma_m: 0.02
+
+scr_prior:                 # scaled-base covariance s * Σ0 (docs/math/scr_covariance.md)
+  base_sigma_rotation_rad: 0.05236   # 3 deg
+  base_sigma_translation_m: 1.0
+  rmse_ref_m: 0.6
+  rmse_power: 2.0
+  ratio_power: 2.0
+  min_scale: 0.25
+  max_scale: 100.0
+  kernel: huber            # huber | cauchy | geman_mcclure | tukey | dcs | none
+  kernel_parameter: 1.345
+
+anchor:                    # world frame without ground truth (docs/fusion.md)
+  mode: estimate           # estimate | gt-first
+  num_samples: 8
+  sample_spacing_frames: 15
+  translation_tol_m: 3.0
+  rotation_tol_rad: 0.15
+  min_inliers: 4
+  first_pose_sigma_rad: 0.001   # gt-first only
+  first_pose_sigma_m: 0.001
+
+interval:                  # paper section 3.2 (a)
+  interval_frames: 100
+
+turning:                   # paper eq. (1), Table 3 first configuration
+  keyframe_win_len: 30
+  angle_thresh_rad: 1.0
+  post_turn_skip_frames: 100
+
+uncertainty:               # beyond the paper
+  sigma_budget_m: 0.8
+  min_gap_frames: 40
+
+motion_consistency:        # paper section 3.1 (dense); window_len is l
+  window_len: 11
+  translation_thresh_m: 1.0
+  rotation_thresh_rad: 0.1
+
+window_mean:               # paper section 3.3 (interval, turning)
+  window_len: 3
+  translation_thresh_m: 1.0
+  rotation_thresh_rad: 0.1
+  uncertainty_scale: 3.0   # thresholds + 3 marginal sigmas (0: the paper's fixed thresholds)
+
+gate:                      # chi-square test, 6 dof, against the smoother's marginal
+  enabled: true
+  quantile: 0.999          # threshold d² = 22.46
+
+retraction:                # re-check of inserted priors, removal by FactorId
+  enabled: true
+  recheck_after_frames: 30
+  quantile: 0.9999
+
+smoother:
+  relinearize_threshold: 0.1
+  relinearize_skip: 1
+  wildfire_threshold: 0.001

@@ -1,0 +1,131 @@
+#pragma once
+/// @file fusion_pipeline.hpp
+/// The paper's method end to end, online and causal (docs/fusion.md). Per frame i:
+///  1. a BetweenFactor X(i-1) -> X(i) from the SLAM motion `T_odom_body(i-1)^-1 T_odom_body(i)`;
+///  2. the strategy decides about frame `i - delay` (selector, then filters incl. the gate);
+///     an accepted SCR pose becomes an ScrPriorFactor (covariance from its fit statistics,
+///     robust kernel), a late prior on a past pose;
+///  3. loop closures whose frames both exist;
+///  4. one IncrementalSmoother::update() with the factors of steps 1-3 of this frame and the
+///     priors decided after the previous update, and the removal of retracted priors: a prior
+///     is re-checked against the estimate `recheck_after_frames` later and removed (by its
+///     FactorId) if its Mahalanobis distance then fails.
+/// The world frame comes from the ground-truth first pose (AnchorMode::kGroundTruthFirst, the
+/// paper's setup: a tight prior on X(0)) or from a consensus of the first SCR poses
+/// (kEstimate, anchor.hpp); frames are buffered until that consensus exists, then replayed.
+/// The library never prints: progress goes to the logger callback, if set.
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lcl/backend/incremental_smoother.hpp"
+#include "lcl/frontends/anchor.hpp"
+#include "lcl/frontends/strategies/strategy.hpp"
+
+namespace lcl::frontends {
+
+/// Noise of the SLAM relative motion, per frame, over the [omega; v] tangent.
+struct OdometryNoiseParams {
+  double rotation_sigma_rad = 0.002;
+  double translation_sigma_m = 0.02;
+  void validate() const;
+};
+
+/// How SCR priors are weighted.
+struct ScrPriorParams {
+  /// Scaled-base covariance for poses with fit statistics (scr_covariance.hpp).
+  ScaledCovarianceParams covariance;
+  /// Robust kernel on the prior ("none" for a Gaussian prior) and its parameter.
+  std::string kernel = "huber";
+  double kernel_parameter = 1.345;
+  void validate() const;
+};
+
+enum class AnchorMode {
+  kEstimate,          ///< consensus of the first SCR poses (anchor.hpp)
+  kGroundTruthFirst,  ///< the ground-truth first pose, tight prior on X(0) (paper setup)
+};
+
+struct RetractionParams {
+  bool enabled = true;
+  /// A prior is re-checked this many frames after it was inserted.
+  int recheck_after_frames = 30;
+  /// Chi-square quantile (6 dof) of the re-check of `Log(T_est^-1 T_SCR)` under the SCR
+  /// covariance alone.
+  double quantile = 0.9999;
+  void validate() const;
+};
+
+struct FusionParams {
+  OdometryNoiseParams odometry;
+  ScrPriorParams scr;
+  AnchorMode anchor_mode = AnchorMode::kEstimate;
+  AnchorParams anchor;
+  /// Sigmas of the X(0) prior in kGroundTruthFirst mode (rad, m).
+  double first_pose_sigma_rad = 1e-3;
+  double first_pose_sigma_m = 1e-3;
+  RetractionParams retraction;
+  backend::IncrementalSmootherParams smoother;
+  /// Frames between two progress messages to the logger.
+  int log_every_frames = 1000;
+  /// Throws InvalidArgument naming the first bad parameter and its value.
+  void validate() const;
+};
+
+/// Returns the SCR pose of a frame (called at most once per frame); nullopt if none.
+using ScrSource = std::function<std::optional<ScrMeasurement>(std::size_t frame)>;
+using Logger = std::function<void(const std::string&)>;
+
+struct FusionSummary {
+  std::size_t frames = 0;
+  /// Frames whose SCR pose was requested (anchor samples included).
+  std::size_t scr_queries = 0;
+  std::size_t scr_priors_inserted = 0;
+  std::size_t scr_priors_retracted = 0;
+  /// Candidates rejected, by filter name ("no_scr_pose" when SCR had no pose).
+  std::vector<std::pair<std::string, std::size_t>> rejections;
+  std::size_t loop_closures = 0;
+  /// Frames whose SCR prior is in the graph at the end (inserted and not retracted).
+  std::vector<std::size_t> prior_frames;
+  /// T_world_odom used (estimated or from the ground truth).
+  SE3 T_world_odom;
+  /// Wall time spent in addFrame / finish for each frame (ms), in frame order.
+  std::vector<double> frame_ms;
+  double total_s = 0.0;
+};
+
+struct FusionResult {
+  /// Fused T_world_body of every frame.
+  std::vector<SE3> T_world_body;
+  FusionSummary summary;
+};
+
+class FusionPipeline {
+ public:
+  /// `T_world_body_first`: required for kGroundTruthFirst (the ground truth of frame 0).
+  /// Throws InvalidArgument for invalid params or a missing first pose.
+  FusionPipeline(const FusionParams& params, Strategy strategy, ScrSource scr_source,
+                 std::optional<SE3> T_world_body_first = std::nullopt);
+  ~FusionPipeline();
+  FusionPipeline(FusionPipeline&&) noexcept;
+  FusionPipeline& operator=(FusionPipeline&&) noexcept;
+
+  void setLogger(Logger logger);
+  /// Loop closure `T_i_j` between frames i and j (information over [omega; v]); may be given
+  /// before the frames arrive. Throws InvalidArgument if i == j.
+  void addLoopClosure(std::size_t i, std::size_t j, const SE3& T_i_j, const Matrix6& information);
+  /// Frame `newest + 1` with its SLAM pose `T_odom_body`.
+  void addFrame(const SE3& T_odom_body);
+  /// Decides the frames still pending, applies the last factors and returns the result.
+  /// Throws lcl::Error if no anchor could be established over the whole stream.
+  FusionResult finish();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace lcl::frontends

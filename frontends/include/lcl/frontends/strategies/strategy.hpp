@@ -1,0 +1,55 @@
+#pragma once
+/// @file strategy.hpp
+/// A strategy = one selector, then a list of filters (each must accept). It decides about
+/// frame `newest - delay()` after each new frame, where delay is the largest delay of its
+/// parts, and about the remaining frames at the end of the stream (finish()), with windows
+/// clipped there.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lcl/frontends/strategies/filters.hpp"
+#include "lcl/frontends/strategies/selectors.hpp"
+
+namespace lcl::frontends {
+
+/// The outcome for one selected frame.
+struct StrategyDecision {
+  std::size_t frame = 0;
+  /// True when every filter accepted the SCR pose; the pose is then in `scr`.
+  bool accepted = false;
+  /// The SCR pose checked (absent if the localizer gave none for the frame).
+  std::optional<ScrMeasurement> scr;
+  /// Name of the first filter that rejected it, "no_scr_pose", or empty if accepted.
+  std::string rejected_by;
+};
+
+class Strategy {
+ public:
+  /// Throws InvalidArgument if `selector` or a filter is null.
+  Strategy(std::unique_ptr<Selector> selector, std::vector<std::unique_ptr<Filter>> filters);
+
+  /// Frames between the newest one and the one decided.
+  std::size_t delay() const { return delay_; }
+  /// Call after each new frame: decides frame `newest - delay()` (if not decided yet and it
+  /// exists). Returns the decision if that frame was selected, nullopt otherwise.
+  std::optional<StrategyDecision> step(FrameAccess& frames);
+  /// Call at the end of the stream: decides every frame not decided yet.
+  std::vector<StrategyDecision> finish(FrameAccess& frames);
+
+  const Selector& selector() const { return *selector_; }
+  /// "dense+motion_consistency+mahalanobis_gate", for logs.
+  std::string name() const;
+
+ private:
+  std::optional<StrategyDecision> decide(FrameAccess& frames, std::size_t i);
+
+  std::unique_ptr<Selector> selector_;
+  std::vector<std::unique_ptr<Filter>> filters_;
+  std::size_t delay_ = 0;
+  std::size_t next_frame_ = 0;
+};
+
+}  // namespace lcl::frontends

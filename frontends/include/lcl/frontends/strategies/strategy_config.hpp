@@ -1,0 +1,59 @@
+#pragma once
+/// @file strategy_config.hpp
+/// The fusion configuration: which strategy, its parameters (the paper's names:
+/// `keyframe_win_len`, `angle_thresh_rad`, `post_turn_skip_frames`, ...) and the pipeline's
+/// noise, anchor and smoother settings; read from YAML (config/*.yaml, docs/strategies.md).
+///
+/// Strategies, as `lcl fuse --strategy` names them:
+///   dense       DenseSelector + MotionConsistencyFilter (section 3.1)
+///   interval    IntervalSelector(N) + WindowMeanFilter (sections 3.2, 3.3)
+///   turning     TurningSelector + WindowMeanFilter (sections 3.2, 3.3, Table 3 first column)
+///   uncertainty UncertaintySelector (beyond the paper)
+///   none        no SCR prior at all (SLAM only, in the world frame of the anchor)
+/// each followed by the MahalanobisGate when `gate.enabled` (the default).
+
+#include <string>
+
+#include "lcl/frontends/fusion_pipeline.hpp"
+
+namespace lcl::frontends {
+
+enum class StrategyKind { kDense, kInterval, kTurning, kUncertainty, kNone };
+
+/// "dense", "interval", "turning", "uncertainty", "none".
+const char* toString(StrategyKind kind);
+/// Inverse of toString; throws InvalidArgument naming the text and the accepted names.
+StrategyKind parseStrategyKind(const std::string& name);
+
+struct FusionConfig {
+  StrategyKind strategy = StrategyKind::kDense;
+  /// N of the interval selector (frames).
+  int interval_frames = 100;
+  TurningSelectorParams turning;
+  UncertaintySelectorParams uncertainty;
+  /// Section 3.1 filter, used by `dense`. window_len is the paper's l.
+  WindowFilterParams motion_consistency{11, 1.0, 0.1};
+  /// Section 3.3 filter, used by `interval` and `turning`.
+  WindowFilterParams window_mean{3, 1.0, 0.1, 3.0};
+  bool gate_enabled = true;
+  MahalanobisGateParams gate;
+  FusionParams fusion;
+
+  /// Throws InvalidArgument naming the first bad parameter and its value.
+  void validate() const;
+};
+
+/// Reads a YAML file over the defaults of FusionConfig; keys absent keep their default.
+/// Throws ParseError `file:line: ...` for malformed YAML, an unknown section or key, a value
+/// of the wrong type or out of range (the message names the key and the value), lcl::Error if
+/// the file cannot be read.
+FusionConfig loadFusionConfig(const std::string& path);
+
+/// The same from YAML text; `source_name` stands for the file name in messages.
+FusionConfig parseFusionConfig(const std::string& yaml_text,
+                               const std::string& source_name = "<config>");
+
+/// The selector and filters that `config.strategy` names (see the file comment).
+Strategy makeStrategy(const FusionConfig& config);
+
+}  // namespace lcl::frontends

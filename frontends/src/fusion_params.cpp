@@ -1,0 +1,53 @@
+#include <cmath>
+#include <string>
+
+#include "lcl/core/exceptions.hpp"
+#include "lcl/core/robust_kernel.hpp"
+#include "lcl/frontends/fusion_pipeline.hpp"
+
+namespace lcl::frontends {
+namespace {
+
+void requirePositive(const char* name, double value) {
+  if (!(value > 0.0) || !std::isfinite(value)) {
+    throw InvalidArgument(std::string(name) + " must be > 0 and finite, got " +
+                          std::to_string(value));
+  }
+}
+
+}  // namespace
+
+void OdometryNoiseParams::validate() const {
+  requirePositive("odometry rotation_sigma_rad", rotation_sigma_rad);
+  requirePositive("odometry translation_sigma_m", translation_sigma_m);
+}
+
+void ScrPriorParams::validate() const {
+  covariance.validate();
+  if (kernel != "none") makeRobustKernel(kernel, kernel_parameter);  // throws if invalid
+}
+
+void RetractionParams::validate() const {
+  if (recheck_after_frames < 0) {
+    throw InvalidArgument("retraction recheck_after_frames must be >= 0, got " +
+                          std::to_string(recheck_after_frames));
+  }
+  if (!(quantile > 0.0 && quantile < 1.0)) {
+    throw InvalidArgument("retraction quantile must be in (0, 1), got " + std::to_string(quantile));
+  }
+}
+
+void FusionParams::validate() const {
+  odometry.validate();
+  scr.validate();
+  anchor.validate();
+  requirePositive("first_pose_sigma_rad", first_pose_sigma_rad);
+  requirePositive("first_pose_sigma_m", first_pose_sigma_m);
+  retraction.validate();
+  smoother.validate();
+  if (log_every_frames < 1) {
+    throw InvalidArgument("log_every_frames must be >= 1, got " + std::to_string(log_every_frames));
+  }
+}
+
+}  // namespace lcl::frontends

@@ -1,0 +1,379 @@
+#include "lcl/frontends/fusion_pipeline.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <deque>
+#include <map>
+#include <unordered_set>
+
+#include "lcl/core/exceptions.hpp"
+#include "lcl/factors/between_factor.hpp"
+#include "lcl/factors/loop_closure_factor.hpp"
+#include "lcl/factors/prior_factor.hpp"
+#include "lcl/factors/scr_prior_factor.hpp"
+
+namespace lcl::frontends {
+
+using backend::FactorId;
+using symbols::X;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+NoiseModel poseNoise(double sigma_rad, double sigma_m) {
+  Vector6 sigmas;
+  sigmas << Vector3::Constant(sigma_rad), Vector3::Constant(sigma_m);
+  return NoiseModel::Diagonal(sigmas);
+}
+
+/// An SCR prior in the smoother, kept until its re-check.
+struct PriorRecord {
+  std::size_t frame = 0;
+  std::size_t inserted_at = 0;  // newest frame when it was decided
+  SE3 T_world_body;
+  Matrix6 covariance;
+  std::optional<FactorId> id;  // known after the update that adds it
+};
+
+struct PendingLoop {
+  std::size_t i, j;
+  SE3 T_i_j;
+  Matrix6 information;
+};
+
+}  // namespace
+
+struct FusionPipeline::Impl final : FrameAccess {
+  FusionParams params;
+  Strategy strategy;
+  ScrSource scr_source;
+  std::optional<SE3> T_world_body_first;
+  Logger logger;
+  backend::IncrementalSmoother smoother;
+  ScrCovarianceModel covariance_model;
+  RobustKernelPtr scr_kernel;
+  NoiseModel odometry_noise;
+  Matrix6 fixed_scr_covariance;
+
+  struct ScrSlot {
+    bool queried = false;
+    std::optional<ScrMeasurement> measurement;
+  };
+  std::vector<SE3> slam;
+  std::vector<ScrSlot> scr_slots;
+  std::vector<bool> has_prior;
+  std::size_t processed = 0;
+  bool anchored = false;
+  std::vector<AnchorSample> anchor_samples;
+  std::unordered_set<std::size_t> anchor_inliers;
+
+  std::vector<FactorPtr> pending_factors;
+  std::vector<std::size_t> pending_records;  // index into records per pending prior factor
+  std::vector<FactorId> pending_removals;
+  std::deque<PriorRecord> records;
+  std::size_t records_offset = 0;  // records popped from the front so far
+  std::vector<PendingLoop> loops;
+  std::map<std::string, std::size_t> rejections;
+  FusionSummary summary;
+
+  Impl(const FusionParams& p, Strategy s, ScrSource source, std::optional<SE3> first)
+      : params(p),
+        strategy(std::move(s)),
+        scr_source(std::move(source)),
+        T_world_body_first(first),
+        smoother((p.validate(), p.smoother)),
+        covariance_model(ScrCovarianceModel::ScaledBase(p.scr.covariance)),
+        scr_kernel(p.scr.kernel == "none" ? nullptr
+                                          : makeRobustKernel(p.scr.kernel, p.scr.kernel_parameter)),
+        odometry_noise(poseNoise(p.odometry.rotation_sigma_rad, p.odometry.translation_sigma_m)) {
+    if (!scr_source) throw InvalidArgument("FusionPipeline: scr_source is empty");
+    if (params.anchor_mode == AnchorMode::kGroundTruthFirst && !T_world_body_first) {
+      throw InvalidArgument("FusionPipeline: anchor mode gt-first needs the first GT pose");
+    }
+    Vector6 variances;
+    variances << Vector3::Constant(std::pow(p.scr.covariance.base_sigma_rotation, 2)),
+        Vector3::Constant(std::pow(p.scr.covariance.base_sigma_translation, 2));
+    fixed_scr_covariance = variances.asDiagonal();
+  }
+
+  // --- FrameAccess -------------------------------------------------------------------------
+  void checkIndex(std::size_t i, std::size_t limit) const {
+    if (i >= limit) {
+      throw InvalidArgument("frame " + std::to_string(i) + " not available (have " +
+                            std::to_string(limit) + ")");
+    }
+  }
+  std::size_t newest() const override { return processed - 1; }
+  const SE3& slamPose(std::size_t i) const override {
+    checkIndex(i, slam.size());
+    return slam[i];
+  }
+  const std::optional<ScrMeasurement>& scr(std::size_t i) override {
+    checkIndex(i, slam.size());
+    ScrSlot& slot = scr_slots[i];
+    if (!slot.queried) {
+      slot.queried = true;
+      slot.measurement = scr_source(i);
+      ++summary.scr_queries;
+    }
+    return slot.measurement;
+  }
+  SE3 estimate(std::size_t i) const override {
+    checkIndex(i, processed);
+    return smoother.estimate<SE3>(X(i));
+  }
+  /// Frames this close to the newest one use the newest frame's marginal: in an odometry
+  /// chain it bounds theirs from above (the gate stays conservative) and costs one 6x6 inverse
+  /// per update instead of a solve along the elimination tree per query.
+  static constexpr std::size_t kNewestMarginalProxyFrames = 50;
+  Matrix6 marginalCovariance(std::size_t i) const override {
+    checkIndex(i, processed);
+    if (i + kNewestMarginalProxyFrames < processed) return smoother.marginalCovariance(X(i));
+    if (!newest_marginal) newest_marginal = smoother.marginalCovariance(X(processed - 1));
+    return *newest_marginal;
+  }
+  mutable std::optional<Matrix6> newest_marginal;  // reset by every update
+  Matrix6 scrCovariance(const ScrMeasurement& m) const override {
+    return m.fit ? covariance_model.covariance(m.T_world_body, *m.fit) : fixed_scr_covariance;
+  }
+
+  // --- steps -------------------------------------------------------------------------------
+  void log(const std::string& message) const {
+    if (logger) logger(message);
+  }
+
+  void queuePrior(std::size_t frame, const ScrMeasurement& m) {
+    if (has_prior[frame]) return;
+    has_prior[frame] = true;
+    FactorPtr factor;
+    if (m.fit) {
+      factor = std::make_shared<ScrPriorFactor>(X(frame), m.T_world_body, *m.fit, covariance_model,
+                                                scr_kernel);
+    } else {
+      NoiseModel noise = NoiseModel::FromCovariance(fixed_scr_covariance);
+      if (scr_kernel) noise = noise.withKernel(scr_kernel);
+      factor = std::make_shared<PriorFactor>(X(frame), m.T_world_body, noise);
+    }
+    pending_factors.push_back(std::move(factor));
+    records.push_back({frame, std::max(frame, processed == 0 ? 0 : processed - 1), m.T_world_body,
+                       scrCovariance(m), std::nullopt});
+    pending_records.push_back(records_offset + records.size() - 1);
+    ++summary.scr_priors_inserted;
+  }
+
+  void tryAnchor() {
+    const std::size_t i = slam.size() - 1;
+    if (params.anchor_mode == AnchorMode::kGroundTruthFirst) {
+      summary.T_world_odom = *T_world_body_first * slam[0].inverse();
+      anchored = true;
+      return;
+    }
+    if (i % static_cast<std::size_t>(params.anchor.sample_spacing_frames) != 0) return;
+    if (const std::optional<ScrMeasurement>& m = scr(i)) {
+      anchor_samples.push_back({i, slam[i], m->T_world_body});
+    }
+    if (anchor_samples.size() < static_cast<std::size_t>(params.anchor.num_samples)) return;
+    const AnchorResult result = estimateAnchor(anchor_samples, params.anchor);
+    if (!result.found) {
+      log("anchor: " + result.message + "; sliding the sample window");
+      anchor_samples.erase(anchor_samples.begin());
+      return;
+    }
+    summary.T_world_odom = result.T_world_odom;
+    anchor_inliers.insert(result.inlier_frames.begin(), result.inlier_frames.end());
+    anchored = true;
+    log("anchor: T_world_odom from " + std::to_string(result.inlier_frames.size()) + " of " +
+        std::to_string(anchor_samples.size()) + " SCR samples, frames 0.." + std::to_string(i) +
+        " replayed");
+  }
+
+  void addReadyLoops(std::size_t i, std::vector<FactorPtr>& factors) {
+    for (auto it = loops.begin(); it != loops.end();) {
+      if (std::max(it->i, it->j) > i) {
+        ++it;
+        continue;
+      }
+      factors.push_back(std::make_shared<LoopClosureFactor>(
+          X(it->i), X(it->j), it->T_i_j, NoiseModel::FromInformation(it->information)));
+      ++summary.loop_closures;
+      it = loops.erase(it);
+    }
+  }
+
+  /// One smoother update with everything pending plus `extra` factors and `values`.
+  void flushUpdate(std::vector<FactorPtr> extra, const Values& values) {
+    const std::size_t num_priors = pending_factors.size();
+    std::vector<FactorPtr> factors = std::move(pending_factors);
+    factors.insert(factors.end(), extra.begin(), extra.end());
+    const backend::UpdateResult result = smoother.update(factors, values, pending_removals);
+    newest_marginal.reset();
+    for (std::size_t k = 0; k < num_priors; ++k) {
+      records[pending_records[k] - records_offset].id = result.new_factor_ids[k];
+    }
+    pending_factors.clear();
+    pending_records.clear();
+    pending_removals.clear();
+  }
+
+  void handle(const StrategyDecision& decision) {
+    if (decision.accepted) {
+      queuePrior(decision.frame, *decision.scr);
+    } else {
+      ++rejections[decision.rejected_by];
+    }
+  }
+
+  /// Re-checks priors old enough; queues the removal of those the estimate now rejects.
+  void recheckPriors(double threshold) {
+    const std::size_t now = processed - 1;
+    while (!records.empty() && records.front().id &&
+           now >= records.front().inserted_at +
+                      static_cast<std::size_t>(params.retraction.recheck_after_frames)) {
+      const PriorRecord& record = records.front();
+      const Vector6 r = estimate(record.frame).between(record.T_world_body).Log();
+      if (mahalanobisSquared(r, record.covariance) > threshold) {
+        pending_removals.push_back(*record.id);
+        has_prior[record.frame] = false;
+        ++summary.scr_priors_retracted;
+      }
+      records.pop_front();
+      ++records_offset;
+    }
+  }
+
+  /// Variables and factors of frame i; `chained`: start X(i) from the estimate of X(i-1),
+  /// otherwise from the anchor (frames replayed in one batch).
+  void frameFactors(std::size_t i, bool chained, std::vector<FactorPtr>& factors, Values& values) {
+    if (i == 0) {
+      values.insert(X(0), summary.T_world_odom * slam[0]);
+      if (params.anchor_mode == AnchorMode::kGroundTruthFirst) {
+        factors.push_back(std::make_shared<PriorFactor>(
+            X(0), *T_world_body_first,
+            poseNoise(params.first_pose_sigma_rad, params.first_pose_sigma_m)));
+      } else {
+        // Gauge besides the anchor's inlier priors: the anchor's own pose of X(0), as loose
+        // as the consensus tolerances, so that it does not bias the result.
+        factors.push_back(std::make_shared<PriorFactor>(
+            X(0), summary.T_world_odom * slam[0],
+            poseNoise(params.anchor.rotation_tol_rad, params.anchor.translation_tol_m)));
+      }
+    } else {
+      const SE3 T_prev_curr = slam[i - 1].between(slam[i]);
+      values.insert(X(i), chained ? estimate(i - 1) * T_prev_curr : summary.T_world_odom * slam[i]);
+      factors.push_back(
+          std::make_shared<BetweenFactor>(X(i - 1), X(i), T_prev_curr, odometry_noise));
+    }
+    if (anchor_inliers.count(i)) queuePrior(i, *scr(i));
+    addReadyLoops(i, factors);
+  }
+
+  /// The strategy's step and the re-checks once frame i is in the smoother.
+  void afterUpdate(std::size_t i, double retract_threshold) {
+    processed = i + 1;
+    if (auto decision = strategy.step(*this)) handle(*decision);
+    if (params.retraction.enabled) recheckPriors(retract_threshold);
+    if ((i + 1) % static_cast<std::size_t>(params.log_every_frames) == 0) {
+      log("frame " + std::to_string(i + 1) + ": " + std::to_string(summary.scr_queries) +
+          " SCR queries, " + std::to_string(summary.scr_priors_inserted) + " priors");
+    }
+  }
+
+  void processFrame(std::size_t i, double retract_threshold) {
+    std::vector<FactorPtr> factors;
+    Values values;
+    frameFactors(i, true, factors, values);
+    flushUpdate(std::move(factors), values);
+    afterUpdate(i, retract_threshold);
+  }
+
+  /// The frames buffered until the anchor was found, in one update (so that every anchor
+  /// inlier prior is in before the first decision), then the strategy over them in order.
+  void replayBuffered(double retract_threshold) {
+    const std::size_t first = processed;
+    std::vector<FactorPtr> factors;
+    Values values;
+    for (std::size_t i = first; i < slam.size(); ++i) frameFactors(i, false, factors, values);
+    flushUpdate(std::move(factors), values);
+    for (std::size_t i = first; i < slam.size(); ++i) afterUpdate(i, retract_threshold);
+  }
+};
+
+namespace {
+
+double msSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+}  // namespace
+
+FusionPipeline::FusionPipeline(const FusionParams& params, Strategy strategy, ScrSource scr_source,
+                               std::optional<SE3> T_world_body_first)
+    : impl_(std::make_unique<Impl>(params, std::move(strategy), std::move(scr_source),
+                                   T_world_body_first)) {}
+
+FusionPipeline::~FusionPipeline() = default;
+FusionPipeline::FusionPipeline(FusionPipeline&&) noexcept = default;
+FusionPipeline& FusionPipeline::operator=(FusionPipeline&&) noexcept = default;
+
+void FusionPipeline::setLogger(Logger logger) { impl_->logger = std::move(logger); }
+
+void FusionPipeline::addLoopClosure(std::size_t i, std::size_t j, const SE3& T_i_j,
+                                    const Matrix6& information) {
+  if (i == j) {
+    throw InvalidArgument("loop closure between frame " + std::to_string(i) + " and itself");
+  }
+  impl_->loops.push_back({i, j, T_i_j, information});
+}
+
+void FusionPipeline::addFrame(const SE3& T_odom_body) {
+  const Clock::time_point start = Clock::now();
+  Impl& s = *impl_;
+  s.slam.push_back(T_odom_body);
+  s.scr_slots.emplace_back();
+  s.has_prior.push_back(false);
+  const double threshold = chiSquare6Quantile(s.params.retraction.quantile);
+  if (!s.anchored) {
+    s.tryAnchor();
+    if (!s.anchored) {
+      s.summary.frame_ms.push_back(msSince(start));
+      return;
+    }
+    s.replayBuffered(threshold);
+  }
+  while (s.processed < s.slam.size()) s.processFrame(s.processed, threshold);
+  s.summary.frame_ms.push_back(msSince(start));
+}
+
+FusionResult FusionPipeline::finish() {
+  const Clock::time_point start = Clock::now();
+  Impl& s = *impl_;
+  if (!s.anchored) {
+    throw Error("FusionPipeline: no anchor for the world frame over " +
+                std::to_string(s.slam.size()) + " frames (" +
+                std::to_string(s.anchor_samples.size()) +
+                " SCR samples never agreed); try --anchor gt-first or looser anchor tolerances");
+  }
+  for (const StrategyDecision& decision : s.strategy.finish(s)) s.handle(decision);
+  if (!s.pending_factors.empty() || !s.pending_removals.empty()) s.flushUpdate({}, Values());
+  FusionResult result;
+  const Values estimate = s.smoother.estimate();
+  result.T_world_body.reserve(s.processed);
+  for (std::size_t i = 0; i < s.processed; ++i) {
+    result.T_world_body.push_back(estimate.at<SE3>(X(i)));
+  }
+  result.summary = s.summary;
+  result.summary.frames = s.processed;
+  for (std::size_t i = 0; i < s.processed; ++i) {
+    if (s.has_prior[i]) result.summary.prior_frames.push_back(i);
+  }
+  for (const auto& [name, count] : s.rejections)
+    result.summary.rejections.emplace_back(name, count);
+  if (!result.summary.frame_ms.empty()) result.summary.frame_ms.back() += msSince(start);
+  double total_ms = 0.0;
+  for (double ms : result.summary.frame_ms) total_ms += ms;
+  result.summary.total_s = total_ms / 1000.0;
+  return result;
+}
+
+}  // namespace lcl::frontends

@@ -1,0 +1,59 @@
+#include "lcl/frontends/strategies/strategy.hpp"
+
+#include <algorithm>
+
+#include "lcl/core/exceptions.hpp"
+
+namespace lcl::frontends {
+
+Strategy::Strategy(std::unique_ptr<Selector> selector, std::vector<std::unique_ptr<Filter>> filters)
+    : selector_(std::move(selector)), filters_(std::move(filters)) {
+  if (!selector_) throw InvalidArgument("Strategy: selector is null");
+  delay_ = selector_->delay();
+  for (std::size_t k = 0; k < filters_.size(); ++k) {
+    if (!filters_[k]) throw InvalidArgument("Strategy: filter " + std::to_string(k) + " is null");
+    delay_ = std::max(delay_, filters_[k]->delay());
+  }
+}
+
+std::optional<StrategyDecision> Strategy::step(FrameAccess& frames) {
+  const std::size_t newest = frames.newest();
+  if (newest < delay_ || next_frame_ > newest - delay_) return std::nullopt;
+  // One frame arrives per call, so exactly one frame becomes decidable.
+  return decide(frames, next_frame_++);
+}
+
+std::vector<StrategyDecision> Strategy::finish(FrameAccess& frames) {
+  std::vector<StrategyDecision> decisions;
+  for (; next_frame_ <= frames.newest(); ++next_frame_) {
+    if (auto decision = decide(frames, next_frame_)) decisions.push_back(std::move(*decision));
+  }
+  return decisions;
+}
+
+std::optional<StrategyDecision> Strategy::decide(FrameAccess& frames, std::size_t i) {
+  if (!selector_->select(frames, i)) return std::nullopt;
+  StrategyDecision decision;
+  decision.frame = i;
+  decision.scr = frames.scr(i);
+  if (!decision.scr) {
+    decision.rejected_by = "no_scr_pose";
+    return decision;
+  }
+  for (const auto& filter : filters_) {
+    if (!filter->check(frames, i, *decision.scr).accepted) {
+      decision.rejected_by = filter->name();
+      return decision;
+    }
+  }
+  decision.accepted = true;
+  return decision;
+}
+
+std::string Strategy::name() const {
+  std::string name = selector_->name();
+  for (const auto& filter : filters_) name += "+" + filter->name();
+  return name;
+}
+
+}  // namespace lcl::frontends

@@ -1,0 +1,285 @@
+#include "lcl/frontends/strategies/strategy_config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+#include "lcl/core/exceptions.hpp"
+
+namespace lcl::frontends {
+namespace {
+
+/// Selects no frame: the `none` strategy (SLAM only).
+class NoSelector final : public Selector {
+ public:
+  std::size_t delay() const override { return 0; }
+  bool select(FrameAccess& /*frames*/, std::size_t /*i*/) override { return false; }
+  std::string name() const override { return "none"; }
+};
+
+/// Reads typed keys of one YAML mapping; every error names the file, line and key.
+class SectionReader {
+ public:
+  SectionReader(const std::string& source, const YAML::Node& root, const std::string& section)
+      : source_(source), section_(section), node_(section.empty() ? root : root[section]) {
+    if (node_ && !node_.IsMap()) fail(node_, "section '" + section_ + "' must be a mapping");
+  }
+
+  template <class T>
+  void read(const char* key, T& out) {
+    known_.push_back(key);
+    if (!node_) return;
+    const YAML::Node value = node_[key];
+    if (!value) return;
+    try {
+      out = value.as<T>();
+    } catch (const YAML::Exception&) {
+      fail(value, "key '" + qualified(key) + "': expected " + typeName<T>() + ", got '" +
+                      YAML::Dump(value) + "'");
+    }
+  }
+
+  /// Runs `validate`, turning its InvalidArgument into a ParseError at this section.
+  template <class F>
+  void validate(F&& validate_fn) {
+    try {
+      validate_fn();
+    } catch (const InvalidArgument& e) {
+      fail(node_, "section '" + (section_.empty() ? std::string("top level") : section_) +
+                      "': " + e.what());
+    }
+  }
+
+  /// Throws for a key of this section that no read() asked for (a typo).
+  void rejectUnknownKeys(const std::vector<std::string>& subsections = {}) {
+    if (!node_) return;
+    for (const auto& entry : node_) {
+      const std::string key = entry.first.as<std::string>();
+      const bool known =
+          std::find(known_.begin(), known_.end(), key) != known_.end() ||
+          std::find(subsections.begin(), subsections.end(), key) != subsections.end();
+      if (!known) fail(entry.first, "unknown key '" + qualified(key.c_str()) + "'");
+    }
+  }
+
+ private:
+  template <class T>
+  static std::string typeName() {
+    if constexpr (std::is_same_v<T, bool>) return "true or false";
+    if constexpr (std::is_integral_v<T>) return "an integer";
+    if constexpr (std::is_floating_point_v<T>) return "a number";
+    return "a string";
+  }
+  std::string qualified(const char* key) const {
+    return section_.empty() ? std::string(key) : section_ + "." + key;
+  }
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& problem) const {
+    const YAML::Mark mark = node ? node.Mark() : YAML::Mark::null_mark();
+    throw ParseError(source_, mark.is_null() ? 0 : static_cast<std::size_t>(mark.line + 1),
+                     problem);
+  }
+
+  const std::string& source_;
+  std::string section_;
+  const YAML::Node node_;
+  std::vector<std::string> known_;
+};
+
+void readWindow(const std::string& source, const YAML::Node& root, const char* section,
+                WindowFilterParams& p) {
+  SectionReader r(source, root, section);
+  r.read("window_len", p.window_len);
+  r.read("translation_thresh_m", p.translation_thresh_m);
+  r.read("rotation_thresh_rad", p.rotation_thresh_rad);
+  if (std::string(section) == "window_mean") r.read("uncertainty_scale", p.uncertainty_scale);
+  r.rejectUnknownKeys();
+  r.validate([&] { p.validate(); });
+}
+
+}  // namespace
+
+const char* toString(StrategyKind kind) {
+  switch (kind) {
+    case StrategyKind::kDense:
+      return "dense";
+    case StrategyKind::kInterval:
+      return "interval";
+    case StrategyKind::kTurning:
+      return "turning";
+    case StrategyKind::kUncertainty:
+      return "uncertainty";
+    case StrategyKind::kNone:
+      return "none";
+  }
+  return "?";
+}
+
+StrategyKind parseStrategyKind(const std::string& name) {
+  for (StrategyKind kind : {StrategyKind::kDense, StrategyKind::kInterval, StrategyKind::kTurning,
+                            StrategyKind::kUncertainty, StrategyKind::kNone}) {
+    if (name == toString(kind)) return kind;
+  }
+  throw InvalidArgument("unknown strategy '" + name +
+                        "' (expected dense, interval, turning, uncertainty or none)");
+}
+
+void FusionConfig::validate() const {
+  if (interval_frames < 1) {
+    throw InvalidArgument("interval_frames must be >= 1, got " + std::to_string(interval_frames));
+  }
+  turning.validate();
+  uncertainty.validate();
+  motion_consistency.validate();
+  window_mean.validate();
+  gate.validate();
+  fusion.validate();
+}
+
+FusionConfig parseFusionConfig(const std::string& yaml_text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw ParseError(source, static_cast<std::size_t>(e.mark.line + 1), e.msg);
+  }
+  FusionConfig c;
+  if (!root || root.IsNull()) return c;
+  if (!root.IsMap()) throw ParseError(source, 1, "the configuration must be a YAML mapping");
+
+  SectionReader top(source, root, "");
+  std::string strategy = toString(c.strategy);
+  top.read("strategy", strategy);
+  top.validate([&] { c.strategy = parseStrategyKind(strategy); });
+  top.rejectUnknownKeys({"odometry", "scr_prior", "anchor", "interval", "turning", "uncertainty",
+                         "motion_consistency", "window_mean", "gate", "retraction", "smoother"});
+
+  FusionParams& f = c.fusion;
+  SectionReader odometry(source, root, "odometry");
+  odometry.read("rotation_sigma_rad", f.odometry.rotation_sigma_rad);
+  odometry.read("translation_sigma_m", f.odometry.translation_sigma_m);
+  odometry.rejectUnknownKeys();
+  odometry.validate([&] { f.odometry.validate(); });
+
+  SectionReader scr(source, root, "scr_prior");
+  ScaledCovarianceParams& cov = f.scr.covariance;
+  scr.read("base_sigma_rotation_rad", cov.base_sigma_rotation);
+  scr.read("base_sigma_translation_m", cov.base_sigma_translation);
+  scr.read("rmse_ref_m", cov.rmse_ref);
+  scr.read("rmse_power", cov.rmse_power);
+  scr.read("ratio_power", cov.ratio_power);
+  scr.read("min_scale", cov.min_scale);
+  scr.read("max_scale", cov.max_scale);
+  scr.read("kernel", f.scr.kernel);
+  scr.read("kernel_parameter", f.scr.kernel_parameter);
+  scr.rejectUnknownKeys();
+  scr.validate([&] { f.scr.validate(); });
+
+  SectionReader anchor(source, root, "anchor");
+  std::string mode = f.anchor_mode == AnchorMode::kEstimate ? "estimate" : "gt-first";
+  anchor.read("mode", mode);
+  anchor.read("num_samples", f.anchor.num_samples);
+  anchor.read("sample_spacing_frames", f.anchor.sample_spacing_frames);
+  anchor.read("translation_tol_m", f.anchor.translation_tol_m);
+  anchor.read("rotation_tol_rad", f.anchor.rotation_tol_rad);
+  anchor.read("min_inliers", f.anchor.min_inliers);
+  anchor.read("first_pose_sigma_rad", f.first_pose_sigma_rad);
+  anchor.read("first_pose_sigma_m", f.first_pose_sigma_m);
+  anchor.rejectUnknownKeys();
+  anchor.validate([&] {
+    if (mode != "estimate" && mode != "gt-first") {
+      throw InvalidArgument("mode must be 'estimate' or 'gt-first', got '" + mode + "'");
+    }
+    f.anchor_mode = mode == "estimate" ? AnchorMode::kEstimate : AnchorMode::kGroundTruthFirst;
+    f.anchor.validate();
+  });
+
+  SectionReader interval(source, root, "interval");
+  interval.read("interval_frames", c.interval_frames);
+  interval.rejectUnknownKeys();
+  interval.validate([&] {
+    if (c.interval_frames < 1) {
+      throw InvalidArgument("interval_frames must be >= 1, got " +
+                            std::to_string(c.interval_frames));
+    }
+  });
+
+  SectionReader turning(source, root, "turning");
+  turning.read("keyframe_win_len", c.turning.keyframe_win_len);
+  turning.read("angle_thresh_rad", c.turning.angle_thresh_rad);
+  turning.read("post_turn_skip_frames", c.turning.post_turn_skip_frames);
+  turning.rejectUnknownKeys();
+  turning.validate([&] { c.turning.validate(); });
+
+  SectionReader uncertainty(source, root, "uncertainty");
+  uncertainty.read("sigma_budget_m", c.uncertainty.sigma_budget_m);
+  uncertainty.read("min_gap_frames", c.uncertainty.min_gap_frames);
+  uncertainty.rejectUnknownKeys();
+  uncertainty.validate([&] { c.uncertainty.validate(); });
+
+  readWindow(source, root, "motion_consistency", c.motion_consistency);
+  readWindow(source, root, "window_mean", c.window_mean);
+
+  SectionReader gate(source, root, "gate");
+  gate.read("enabled", c.gate_enabled);
+  gate.read("quantile", c.gate.quantile);
+  gate.rejectUnknownKeys();
+  gate.validate([&] { c.gate.validate(); });
+
+  SectionReader retraction(source, root, "retraction");
+  retraction.read("enabled", f.retraction.enabled);
+  retraction.read("recheck_after_frames", f.retraction.recheck_after_frames);
+  retraction.read("quantile", f.retraction.quantile);
+  retraction.rejectUnknownKeys();
+  retraction.validate([&] { f.retraction.validate(); });
+
+  SectionReader smoother(source, root, "smoother");
+  smoother.read("relinearize_threshold", f.smoother.relinearize_threshold);
+  smoother.read("relinearize_skip", f.smoother.relinearize_skip);
+  smoother.read("wildfire_threshold", f.smoother.wildfire_threshold);
+  smoother.rejectUnknownKeys();
+  smoother.validate([&] { f.smoother.validate(); });
+  return c;
+}
+
+FusionConfig loadFusionConfig(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Error("cannot read configuration file '" + path + "'");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parseFusionConfig(text.str(), path);
+}
+
+Strategy makeStrategy(const FusionConfig& config) {
+  config.validate();
+  std::unique_ptr<Selector> selector;
+  std::vector<std::unique_ptr<Filter>> filters;
+  switch (config.strategy) {
+    case StrategyKind::kDense:
+      selector = std::make_unique<DenseSelector>();
+      filters.push_back(std::make_unique<MotionConsistencyFilter>(config.motion_consistency));
+      break;
+    case StrategyKind::kInterval:
+      selector =
+          std::make_unique<IntervalSelector>(static_cast<std::size_t>(config.interval_frames));
+      filters.push_back(std::make_unique<WindowMeanFilter>(config.window_mean));
+      break;
+    case StrategyKind::kTurning:
+      selector = std::make_unique<TurningSelector>(config.turning);
+      filters.push_back(std::make_unique<WindowMeanFilter>(config.window_mean));
+      break;
+    case StrategyKind::kUncertainty:
+      selector = std::make_unique<UncertaintySelector>(config.uncertainty);
+      break;
+    case StrategyKind::kNone:
+      selector = std::make_unique<NoSelector>();
+      break;
+  }
+  if (config.gate_enabled && config.strategy != StrategyKind::kNone) {
+    filters.push_back(std::make_unique<MahalanobisGate>(config.gate));
+  }
+  return Strategy(std::move(selector), std::move(filters));
+}
+
+}  // namespace lcl::frontends

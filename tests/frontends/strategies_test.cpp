@@ -1,0 +1,199 @@
+// Selectors, filters and their composition on synthetic streams with known answers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "lcl/frontends/strategies/strategy.hpp"
+#include "synthetic_stream.hpp"
+
+namespace lcl::frontends {
+namespace {
+
+using testing::SyntheticStream;
+
+Vector6 tangent(double wx, double wy, double wz, double vx, double vy, double vz) {
+  Vector6 xi;
+  xi << wx, wy, wz, vx, vy, vz;
+  return xi;
+}
+
+/// Straight for `n` frames at 1 m per frame, with a 90-degree left turn over frames
+/// [turn_start, turn_start + 20).
+std::vector<double> oneTurn(std::size_t n, std::size_t turn_start) {
+  std::vector<double> yaw_rate(n, 0.0);
+  for (std::size_t j = turn_start; j < turn_start + 20 && j < n; ++j) yaw_rate[j] = M_PI / 40;
+  return yaw_rate;
+}
+
+TEST(DenseSelector, SelectsEveryFrame) {
+  SyntheticStream stream(SyntheticStream::drive(5, 1.0, {}));
+  DenseSelector selector;
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_TRUE(selector.select(stream, i));
+}
+
+TEST(IntervalSelector, SelectsMultiplesOfN) {
+  SyntheticStream stream(SyntheticStream::drive(25, 1.0, {}));
+  IntervalSelector selector(10);
+  std::vector<std::size_t> selected;
+  for (std::size_t i = 0; i < 25; ++i) {
+    if (selector.select(stream, i)) selected.push_back(i);
+  }
+  EXPECT_EQ(selected, (std::vector<std::size_t>{0, 10, 20}));
+  EXPECT_THROW(IntervalSelector(0), InvalidArgument);
+}
+
+TEST(TurningSelector, FindsTheFirstFrameWhoseWindowExceedsTheThreshold) {
+  // Window 30 (h = 14), 20 turning frames of pi/40 rad each: the window sum exceeds 1.0 rad
+  // once it holds 13 of them, first at i = 98 (window 84..112 holds frames 100..112).
+  SyntheticStream stream(SyntheticStream::drive(400, 1.0, oneTurn(400, 100)));
+  TurningSelector selector(TurningSelectorParams{30, 1.0, 100});
+  EXPECT_EQ(selector.delay(), 14u);
+  EXPECT_NEAR(selector.windowRotation(stream, 97), 12 * M_PI / 40, 1e-9);
+  EXPECT_NEAR(selector.windowRotation(stream, 98), 13 * M_PI / 40, 1e-9);
+  std::vector<std::size_t> keys;
+  for (std::size_t i = 0; i < 400; ++i) {
+    if (selector.select(stream, i)) keys.push_back(i);
+  }
+  EXPECT_EQ(keys, (std::vector<std::size_t>{98}));
+}
+
+TEST(TurningSelector, SkipsFramesAfterAKeyFrame) {
+  // Two turns 60 frames apart; each window sum stays above 1.0 rad for frames 98..121 and
+  // 158..181. Skip 100: only frame 98 (158 is within the skip). Skip 10: a key frame every
+  // 11 frames while the sum stays above the threshold.
+  std::vector<double> yaw_rate = oneTurn(400, 100);
+  for (std::size_t j = 160; j < 180; ++j) yaw_rate[j] = M_PI / 40;
+  SyntheticStream stream(SyntheticStream::drive(400, 1.0, yaw_rate));
+  auto keys = [&](int skip) {
+    TurningSelector selector(TurningSelectorParams{30, 1.0, skip});
+    std::vector<std::size_t> out;
+    for (std::size_t i = 0; i < 400; ++i) {
+      if (selector.select(stream, i)) out.push_back(i);
+    }
+    return out;
+  };
+  EXPECT_EQ(keys(100), (std::vector<std::size_t>{98}));
+  EXPECT_EQ(keys(10), (std::vector<std::size_t>{98, 109, 120, 158, 169, 180}));
+}
+
+TEST(TurningSelector, RejectsInvalidParameters) {
+  EXPECT_THROW(TurningSelector(TurningSelectorParams{0, 1.0, 100}), InvalidArgument);
+  EXPECT_THROW(TurningSelector(TurningSelectorParams{30, -1.0, 100}), InvalidArgument);
+  EXPECT_THROW(TurningSelector(TurningSelectorParams{30, 1.0, -1}), InvalidArgument);
+}
+
+TEST(UncertaintySelector, QueriesOnlyAboveTheBudgetAndAfterTheGap) {
+  SyntheticStream stream(SyntheticStream::drive(100, 1.0, {}));
+  UncertaintySelector selector(UncertaintySelectorParams{0.5, 20});
+  stream.setMarginal(Matrix6::Identity() * 0.01);  // position sigma sqrt(0.03) = 0.17 m
+  EXPECT_FALSE(selector.select(stream, 0));
+  stream.setMarginal(Matrix6::Identity() * 1.0);  // sqrt(3) m
+  EXPECT_TRUE(selector.select(stream, 1));
+  EXPECT_FALSE(selector.select(stream, 20));  // within 20 frames of frame 1
+  EXPECT_TRUE(selector.select(stream, 21));
+  EXPECT_NEAR(positionSigma(Matrix6::Identity() * 1.0), std::sqrt(3.0), 1e-12);
+}
+
+TEST(MotionConsistencyFilter, AcceptsConsistentPosesAndRejectsAnOutlier) {
+  SyntheticStream stream(SyntheticStream::drive(40, 1.0, {}));
+  MotionConsistencyFilter filter(WindowFilterParams{11, 1.0, 0.1});
+  EXPECT_EQ(filter.delay(), 5u);
+  EXPECT_TRUE(filter.check(stream, 20, *stream.scr(20)).accepted);
+
+  stream.setScrError(20, tangent(0, 0, 0, 0, 2.0, 0));  // 2 m sideways
+  const FilterVerdict lateral = filter.check(stream, 20, *stream.scr(20));
+  EXPECT_FALSE(lateral.accepted);
+  EXPECT_GT(lateral.translation_stat, 1.0);
+
+  stream.setScrError(25, tangent(0, 0, 0.2, 0, 0, 0));  // 0.2 rad of yaw
+  const FilterVerdict rotated = filter.check(stream, 25, *stream.scr(25));
+  EXPECT_FALSE(rotated.accepted);
+  EXPECT_NEAR(rotated.rotation_stat, 10 * 0.2, 1e-9);
+}
+
+TEST(MotionConsistencyFilter, CannotSeeAnOffsetSharedByTheWholeWindow) {
+  // One wrong place seen for many frames: every SCR pose 3 m off the same way. The relative
+  // motions agree, so the consistency test passes; the gate (below) must catch it.
+  SyntheticStream stream(SyntheticStream::drive(40, 1.0, {}));
+  for (std::size_t i = 0; i < 40; ++i) stream.setScrError(i, tangent(0, 0, 0, 0, 3.0, 0));
+  MotionConsistencyFilter filter(WindowFilterParams{11, 1.0, 0.1});
+  EXPECT_TRUE(filter.check(stream, 20, *stream.scr(20)).accepted);
+  MahalanobisGate gate(MahalanobisGateParams{0.999});
+  EXPECT_FALSE(gate.check(stream, 20, *stream.scr(20)).accepted);
+}
+
+TEST(WindowMeanFilter, ComparesTheWindowAverages) {
+  SyntheticStream stream(SyntheticStream::drive(40, 1.0, {}));
+  WindowMeanFilter filter(WindowFilterParams{5, 1.0, 0.1});
+  EXPECT_EQ(filter.delay(), 2u);
+  // Errors of +-1.5 m that average to 0.3 m over the window pass ...
+  const double offsets[] = {1.5, -1.5, 1.5, -1.5, 1.5};
+  for (std::size_t k = 0; k < 5; ++k)
+    stream.setScrError(18 + k, tangent(0, 0, 0, offsets[k], 0, 0));
+  const FilterVerdict mixed = filter.check(stream, 20, *stream.scr(20));
+  EXPECT_TRUE(mixed.accepted);
+  EXPECT_NEAR(mixed.translation_stat, 0.3, 1e-9);
+  // ... a shared offset of 1.2 m does not.
+  for (std::size_t k = 0; k < 5; ++k) stream.setScrError(18 + k, tangent(0, 0, 0, 0, 1.2, 0));
+  const FilterVerdict shifted = filter.check(stream, 20, *stream.scr(20));
+  EXPECT_FALSE(shifted.accepted);
+  EXPECT_NEAR(shifted.translation_stat, 1.2, 1e-9);
+  EXPECT_EQ(stream.queries(), 5u);
+}
+
+TEST(MahalanobisGate, UsesTheSixDofChiSquareQuantile) {
+  EXPECT_NEAR(chiSquare6Quantile(0.999), 22.4577, 1e-3);
+  EXPECT_NEAR(chiSquare6Quantile(0.5), 5.3481, 1e-3);
+  SyntheticStream stream(SyntheticStream::drive(10, 1.0, {}));
+  stream.setMarginal(Matrix6::Identity() * 0.01);
+  stream.setScrCovariance(Matrix6::Identity() * 0.01);
+  MahalanobisGate gate(MahalanobisGateParams{0.999});
+  stream.setScrError(5, tangent(0, 0, 0, 0.2, 0, 0));  // d² = 0.04 / 0.02 = 2
+  const FilterVerdict close = gate.check(stream, 5, *stream.scr(5));
+  EXPECT_TRUE(close.accepted);
+  EXPECT_NEAR(close.translation_stat, 2.0, 1e-9);
+  stream.setScrError(5, tangent(0, 0, 0, 0.7, 0, 0));  // d² = 24.5
+  EXPECT_FALSE(gate.check(stream, 5, *stream.scr(5)).accepted);
+  EXPECT_THROW(MahalanobisGate(MahalanobisGateParams{1.0}), InvalidArgument);
+}
+
+TEST(Strategy, DecidesLateByTheLargestDelayAndFlushesAtTheEnd) {
+  SyntheticStream stream(SyntheticStream::drive(30, 1.0, {}));
+  std::vector<std::unique_ptr<Filter>> filters;
+  filters.push_back(std::make_unique<MotionConsistencyFilter>(WindowFilterParams{11, 1.0, 0.1}));
+  filters.push_back(std::make_unique<MahalanobisGate>(MahalanobisGateParams{}));
+  Strategy strategy(std::make_unique<IntervalSelector>(10), std::move(filters));
+  EXPECT_EQ(strategy.delay(), 5u);
+  EXPECT_EQ(strategy.name(), "interval+motion_consistency+mahalanobis_gate");
+  stream.setScrError(20, tangent(0, 0, 0, 0, 2.0, 0));
+  std::vector<StrategyDecision> decisions;
+  for (std::size_t n = 0; n < 25; ++n) {
+    stream.setNewest(n);
+    if (auto d = strategy.step(stream)) {
+      EXPECT_EQ(d->frame + 5, n);  // decided half a window late
+      decisions.push_back(*d);
+    }
+  }
+  stream.setNewest(29);
+  for (const StrategyDecision& d : strategy.finish(stream)) decisions.push_back(d);
+  ASSERT_EQ(decisions.size(), 3u);
+  EXPECT_TRUE(decisions[0].accepted);
+  EXPECT_TRUE(decisions[1].accepted);
+  EXPECT_FALSE(decisions[2].accepted);
+  EXPECT_EQ(decisions[2].frame, 20u);
+  EXPECT_EQ(decisions[2].rejected_by, "motion_consistency");
+}
+
+TEST(Strategy, ReportsAFrameWithoutAnScrPose) {
+  SyntheticStream stream(SyntheticStream::drive(5, 1.0, {}));
+  stream.dropScr(0);
+  Strategy strategy(std::make_unique<DenseSelector>(), {});
+  stream.setNewest(0);
+  const auto decision = strategy.step(stream);
+  ASSERT_TRUE(decision);
+  EXPECT_FALSE(decision->accepted);
+  EXPECT_EQ(decision->rejected_by, "no_scr_pose");
+}
+
+}  // namespace
+}  // namespace lcl::frontends

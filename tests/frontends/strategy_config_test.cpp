@@ -1,0 +1,75 @@
+// Reading the YAML configuration: values, defaults and error messages naming key and line.
+#include <gtest/gtest.h>
+
+#include "lcl/core/exceptions.hpp"
+#include "lcl/frontends/strategies/strategy_config.hpp"
+
+namespace lcl::frontends {
+namespace {
+
+std::string errorOf(const std::string& yaml) {
+  try {
+    parseFusionConfig(yaml, "test.yaml");
+  } catch (const ParseError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(StrategyConfig, ReadsThePapersParameterNames) {
+  const FusionConfig c = parseFusionConfig(
+      "strategy: turning\n"
+      "turning:\n"
+      "  keyframe_win_len: 25\n"
+      "  angle_thresh_rad: 0.75\n"
+      "  post_turn_skip_frames: 100\n"
+      "odometry: {rotation_sigma_rad: 0.003, translation_sigma_m: 0.05}\n"
+      "gate: {enabled: false}\n"
+      "anchor: {mode: gt-first}\n");
+  EXPECT_EQ(c.strategy, StrategyKind::kTurning);
+  EXPECT_EQ(c.turning.keyframe_win_len, 25);
+  EXPECT_DOUBLE_EQ(c.turning.angle_thresh_rad, 0.75);
+  EXPECT_EQ(c.turning.post_turn_skip_frames, 100);
+  EXPECT_DOUBLE_EQ(c.fusion.odometry.translation_sigma_m, 0.05);
+  EXPECT_FALSE(c.gate_enabled);
+  EXPECT_EQ(c.fusion.anchor_mode, AnchorMode::kGroundTruthFirst);
+  EXPECT_EQ(makeStrategy(c).name(), "turning+window_mean");
+}
+
+TEST(StrategyConfig, AnEmptyFileGivesTheDefaults) {
+  const FusionConfig c = parseFusionConfig("");
+  EXPECT_EQ(c.strategy, StrategyKind::kDense);
+  EXPECT_EQ(makeStrategy(c).name(), "dense+motion_consistency+mahalanobis_gate");
+}
+
+TEST(StrategyConfig, NamesTheKeyTheValueAndTheLine) {
+  const std::string range = errorOf("turning:\n  keyframe_win_len: 0\n");
+  EXPECT_NE(range.find("test.yaml:2:"), std::string::npos) << range;
+  EXPECT_NE(range.find("keyframe_win_len"), std::string::npos) << range;
+  EXPECT_NE(range.find("got 0"), std::string::npos) << range;
+
+  const std::string type = errorOf("strategy: dense\nturning:\n  angle_thresh_rad: abc\n");
+  EXPECT_NE(type.find("test.yaml:3:"), std::string::npos) << type;
+  EXPECT_NE(type.find("turning.angle_thresh_rad"), std::string::npos) << type;
+  EXPECT_NE(type.find("abc"), std::string::npos) << type;
+
+  const std::string typo = errorOf("turning:\n  keyframe_window: 30\n");
+  EXPECT_NE(typo.find("test.yaml:2:"), std::string::npos) << typo;
+  EXPECT_NE(typo.find("unknown key 'turning.keyframe_window'"), std::string::npos) << typo;
+
+  const std::string strategy = errorOf("strategy: sparse\n");
+  EXPECT_NE(strategy.find("unknown strategy 'sparse'"), std::string::npos) << strategy;
+
+  const std::string negative = errorOf("odometry:\n  translation_sigma_m: -1\n");
+  EXPECT_NE(negative.find("translation_sigma_m"), std::string::npos) << negative;
+  EXPECT_NE(negative.find("-1"), std::string::npos) << negative;
+}
+
+TEST(StrategyConfig, RejectsMalformedYamlWithItsLine) {
+  const std::string error = errorOf("strategy: dense\nturning: [1, 2\n");
+  EXPECT_NE(error.find("test.yaml:"), std::string::npos) << error;
+  EXPECT_THROW(loadFusionConfig("/nonexistent/config.yaml"), Error);
+}
+
+}  // namespace
+}  // namespace lcl::frontends
