@@ -148,7 +148,8 @@ void writeTopViewPlot(const std::string& path, const PlotLayers& layers,
       {&layers.ground_truth, "ground truth", cv::Scalar(60, 60, 60), Style::kLine},
       {&layers.slam, "SLAM", cv::Scalar(0, 190, 255), Style::kLine},
       {&layers.fused, "fused", cv::Scalar(200, 90, 20), Style::kLine},
-      {&layers.highlighted, layers.highlighted_label.c_str(), cv::Scalar(0, 0, 230), Style::kBigDots}};
+      {&layers.highlighted, layers.highlighted_label.c_str(), cv::Scalar(0, 0, 230),
+       Style::kBigDots}};
   std::vector<Layer> drawn;
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
   for (const Layer& layer : all) {
