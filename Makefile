@@ -6,7 +6,7 @@ CMAKE_ARGS ?=
 
 FORMAT_FILES = $(shell git ls-files '*.hpp' '*.cpp' 2>/dev/null)
 
-.PHONY: deps configure build test unit-tests sanitize format-check consumer demo clean
+.PHONY: deps configure build test unit-tests sanitize format-check consumer demo demo-optimize clean
 
 deps:
 	@bash scripts/install-deps.sh
@@ -40,7 +40,15 @@ consumer: build
 
 test: format-check unit-tests consumer sanitize
 
+# The fusion demo: KITTI 05 excerpt (2000 frames) with real LiDAR odometry and SGLoc-like SCR
+# poses (data/cases/demo), dense strategy, world frame estimated without ground truth.
 demo: build
+	@$(BUILD)/bin/lcl fuse --slam data/cases/demo/slam.tum --scr data/cases/demo/scr.tum \
+	  --gt data/cases/demo/gt.tum --out out/demo
+	@echo "demo: wrote out/demo/{fused.tum,fused.kitti,metrics.json,trajectory.png}"
+
+# Pose-graph optimization of the bundled sphere2500 graph.
+demo-optimize: build
 	@$(BUILD)/bin/lcl optimize --input data/posegraph/sphere2500.g2o --solver lm
 
 clean:

@@ -14,16 +14,10 @@ OptimizationResult optimizeGaussNewton(const FactorGraph& graph, const Values& i
   const internal::Stopwatch stopwatch;
   internal::CholmodCommon common;
   internal::NormalEquations system(graph, initial, common);
-  OptimizationResult result{initial, {}};
+  OptimizationResult result;
+  if (!internal::startSolve(graph, initial, system, result)) return result;
   Summary& summary = result.summary;
-  double error = internal::checkedError(graph, result.values);
-  summary.initial_error = error;
-  summary.final_error = error;
-  if (system.dim() == 0) {
-    summary.termination = Termination::kConverged;
-    summary.message = "no variables";
-    return result;
-  }
+  double error = summary.initial_error;
 
   internal::SparseCholesky cholesky(common);
   cholesky.analyze(system.hessian());

@@ -29,6 +29,19 @@ void throwIndeterminant(const NormalEquations& system, int column) {
                             ") is not constrained; did you forget a prior?");
 }
 
+bool startSolve(const FactorGraph& graph, const Values& initial, const NormalEquations& system,
+                OptimizationResult& result) {
+  result.values = initial;
+  result.summary = Summary{};
+  const double error = checkedError(graph, result.values);
+  result.summary.initial_error = error;
+  result.summary.final_error = error;
+  if (system.dim() > 0) return true;
+  result.summary.termination = Termination::kConverged;
+  result.summary.message = "no variables";
+  return false;
+}
+
 bool hasConverged(double old_error, double new_error, double relative_tol, double absolute_tol) {
   if (new_error <= absolute_tol) return true;
   const double decrease = old_error - new_error;

@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "lcl/backend/factor_graph.hpp"
+#include "lcl/backend/summary.hpp"
 #include "normal_equations.hpp"
 
 namespace lcl::backend::internal {
@@ -17,6 +18,11 @@ double checkedError(const FactorGraph& graph, const Values& values);
 /// GTSAM's test: converged when the error, its absolute decrease or its relative decrease
 /// fall below tolerance. `new_error > old_error` never counts as converged.
 bool hasConverged(double old_error, double new_error, double relative_tol, double absolute_tol);
+
+/// Starts `result` at `initial` with the summary's initial and final error set; returns false,
+/// with the summary marked converged, when `system` has no variables and nothing is to solve.
+bool startSolve(const FactorGraph& graph, const Values& initial, const NormalEquations& system,
+                OptimizationResult& result);
 
 /// Wall-clock seconds since construction.
 class Stopwatch {
