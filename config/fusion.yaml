@@ -40,6 +40,7 @@ uncertainty:               # beyond the paper
   min_gap_frames: 40
 
 motion_consistency:        # paper section 3.1 (dense); window_len is l
+  enabled: true
   window_len: 11
   translation_thresh_m: 1.0
   rotation_thresh_rad: 0.1
@@ -49,6 +50,13 @@ window_mean:               # paper section 3.3 (interval, turning)
   translation_thresh_m: 1.0
   rotation_thresh_rad: 0.1
   uncertainty_scale: 3.0   # thresholds + 3 marginal sigmas (0: the paper's fixed thresholds)
+
+segment:                   # dense: burst rejection, beyond the paper (docs/strategies.md)
+  enabled: true
+  jump_translation_m: 3.0  # SCR vs SLAM motion between consecutive frames: above is a jump
+  jump_rotation_rad: 0.25
+  max_link_gap_frames: 5
+  release_sigmas: 1.0      # a suspect segment is rejected until 1 marginal sigma covers its jump
 
 gate:                      # chi-square test, 6 dof, against the smoother's marginal
   enabled: true

@@ -6,6 +6,7 @@ lcl_add_module(frontends
     src/fusion_params.cpp
     src/fusion_pipeline.cpp
     src/strategies/filters.cpp
+    src/strategies/segment_filter.cpp
     src/strategies/selectors.cpp
     src/strategies/strategy.cpp
     src/strategies/strategy_config.cpp

@@ -3,6 +3,7 @@ lcl_add_test(lcl_frontends_tests
   SOURCES
     anchor_test.cpp
     strategies_test.cpp
+    segment_filter_test.cpp
     fusion_pipeline_test.cpp
     strategy_config_test.cpp
   LIBS lcl::frontends)

@@ -39,7 +39,20 @@ TEST(StrategyConfig, ReadsThePapersParameterNames) {
 TEST(StrategyConfig, AnEmptyFileGivesTheDefaults) {
   const FusionConfig c = parseFusionConfig("");
   EXPECT_EQ(c.strategy, StrategyKind::kDense);
-  EXPECT_EQ(makeStrategy(c).name(), "dense+motion_consistency+mahalanobis_gate");
+  EXPECT_EQ(makeStrategy(c).name(), "dense+segment+motion_consistency+mahalanobis_gate");
+}
+
+TEST(StrategyConfig, TheShippedFilesLoad) {
+  const std::string config_dir = std::string(LCL_BUNDLED_DATA_DIR) + "/../config/";
+  const FusionConfig defaults = loadFusionConfig(config_dir + "fusion.yaml");
+  EXPECT_EQ(makeStrategy(defaults).name(), makeStrategy(FusionConfig{}).name());
+  EXPECT_DOUBLE_EQ(defaults.segment.release_sigmas, SegmentFilterParams{}.release_sigmas);
+  const FusionConfig cross = loadFusionConfig(config_dir + "cross-domain.yaml");
+  EXPECT_FALSE(cross.motion_consistency_enabled);
+  EXPECT_EQ(makeStrategy(cross).name(), "dense+segment+mahalanobis_gate");
+  const FusionConfig no_segment = parseFusionConfig("segment: {enabled: false}\n");
+  EXPECT_EQ(makeStrategy(no_segment).name(), "dense+motion_consistency+mahalanobis_gate");
+  EXPECT_NE(errorOf("segment:\n  release_sigmas: 0\n").find("test.yaml:2:"), std::string::npos);
 }
 
 TEST(StrategyConfig, NamesTheKeyTheValueAndTheLine) {

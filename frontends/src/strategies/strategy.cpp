@@ -40,13 +40,15 @@ std::optional<StrategyDecision> Strategy::decide(FrameAccess& frames, std::size_
     decision.rejected_by = "no_scr_pose";
     return decision;
   }
-  for (const auto& filter : filters_) {
-    if (!filter->check(frames, i, *decision.scr).accepted) {
-      decision.rejected_by = filter->name();
-      return decision;
+  std::size_t passed = 0;
+  for (; passed < filters_.size(); ++passed) {
+    if (!filters_[passed]->check(frames, i, *decision.scr).accepted) {
+      decision.rejected_by = filters_[passed]->name();
+      break;
     }
   }
-  decision.accepted = true;
+  decision.accepted = passed == filters_.size();
+  for (std::size_t k = 0; k < passed; ++k) filters_[k]->observe(i, decision.accepted);
   return decision;
 }
 

@@ -88,8 +88,9 @@ class SectionReader {
 };
 
 void readWindow(const std::string& source, const YAML::Node& root, const char* section,
-                WindowFilterParams& p) {
+                WindowFilterParams& p, bool* enabled = nullptr) {
   SectionReader r(source, root, section);
+  if (enabled) r.read("enabled", *enabled);
   r.read("window_len", p.window_len);
   r.read("translation_thresh_m", p.translation_thresh_m);
   r.read("rotation_thresh_rad", p.rotation_thresh_rad);
@@ -133,6 +134,7 @@ void FusionConfig::validate() const {
   uncertainty.validate();
   motion_consistency.validate();
   window_mean.validate();
+  segment.validate();
   gate.validate();
   fusion.validate();
 }
@@ -153,7 +155,8 @@ FusionConfig parseFusionConfig(const std::string& yaml_text, const std::string& 
   top.read("strategy", strategy);
   top.validate([&] { c.strategy = parseStrategyKind(strategy); });
   top.rejectUnknownKeys({"odometry", "scr_prior", "anchor", "interval", "turning", "uncertainty",
-                         "motion_consistency", "window_mean", "gate", "retraction", "smoother"});
+                         "motion_consistency", "window_mean", "segment", "gate", "retraction",
+                         "smoother"});
 
   FusionParams& f = c.fusion;
   SectionReader odometry(source, root, "odometry");
@@ -218,8 +221,18 @@ FusionConfig parseFusionConfig(const std::string& yaml_text, const std::string& 
   uncertainty.rejectUnknownKeys();
   uncertainty.validate([&] { c.uncertainty.validate(); });
 
-  readWindow(source, root, "motion_consistency", c.motion_consistency);
+  readWindow(source, root, "motion_consistency", c.motion_consistency,
+             &c.motion_consistency_enabled);
   readWindow(source, root, "window_mean", c.window_mean);
+
+  SectionReader segment(source, root, "segment");
+  segment.read("enabled", c.segment_enabled);
+  segment.read("jump_translation_m", c.segment.jump_translation_m);
+  segment.read("jump_rotation_rad", c.segment.jump_rotation_rad);
+  segment.read("max_link_gap_frames", c.segment.max_link_gap_frames);
+  segment.read("release_sigmas", c.segment.release_sigmas);
+  segment.rejectUnknownKeys();
+  segment.validate([&] { c.segment.validate(); });
 
   SectionReader gate(source, root, "gate");
   gate.read("enabled", c.gate_enabled);
@@ -258,7 +271,11 @@ Strategy makeStrategy(const FusionConfig& config) {
   switch (config.strategy) {
     case StrategyKind::kDense:
       selector = std::make_unique<DenseSelector>();
-      filters.push_back(std::make_unique<MotionConsistencyFilter>(config.motion_consistency));
+      if (config.segment_enabled)
+        filters.push_back(std::make_unique<SegmentFilter>(config.segment));
+      if (config.motion_consistency_enabled) {
+        filters.push_back(std::make_unique<MotionConsistencyFilter>(config.motion_consistency));
+      }
       break;
     case StrategyKind::kInterval:
       selector =

@@ -30,6 +30,9 @@ class Filter {
   virtual std::size_t delay() const = 0;
   /// Checks `scr`, the SCR pose of frame i.
   virtual FilterVerdict check(FrameAccess& frames, std::size_t i, const ScrMeasurement& scr) = 0;
+  /// Told the strategy's final decision about every frame this filter passed (accepted: every
+  /// filter passed it). Filters with memory of past outcomes override it.
+  virtual void observe(std::size_t /*frame*/, bool /*accepted*/) {}
   virtual std::string name() const = 0;
 };
 

@@ -5,7 +5,8 @@
 /// noise, anchor and smoother settings; read from YAML (config/*.yaml, docs/strategies.md).
 ///
 /// Strategies, as `lcl fuse --strategy` names them:
-///   dense       DenseSelector + MotionConsistencyFilter (section 3.1)
+///   dense       DenseSelector + SegmentFilter (beyond the paper, `segment.enabled`) +
+///               MotionConsistencyFilter (section 3.1)
 ///   interval    IntervalSelector(N) + WindowMeanFilter (sections 3.2, 3.3)
 ///   turning     TurningSelector + WindowMeanFilter (sections 3.2, 3.3, Table 3 first column)
 ///   uncertainty UncertaintySelector (beyond the paper)
@@ -15,6 +16,7 @@
 #include <string>
 
 #include "lcl/frontends/fusion_pipeline.hpp"
+#include "lcl/frontends/strategies/segment_filter.hpp"
 
 namespace lcl::frontends {
 
@@ -31,10 +33,14 @@ struct FusionConfig {
   int interval_frames = 100;
   TurningSelectorParams turning;
   UncertaintySelectorParams uncertainty;
-  /// Section 3.1 filter, used by `dense`. window_len is the paper's l.
+  /// Section 3.1 filter, used by `dense` when enabled. window_len is the paper's l.
+  bool motion_consistency_enabled = true;
   WindowFilterParams motion_consistency{11, 1.0, 0.1};
   /// Section 3.3 filter, used by `interval` and `turning`.
   WindowFilterParams window_mean{3, 1.0, 0.1, 3.0};
+  /// Burst rejection for `dense` (segment_filter.hpp).
+  bool segment_enabled = true;
+  SegmentFilterParams segment;
   bool gate_enabled = true;
   MahalanobisGateParams gate;
   FusionParams fusion;

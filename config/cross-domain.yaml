@@ -1,0 +1,9 @@
+# lcl fuse --config config/cross-domain.yaml: an SCR localizer outside its training domain
+# (e.g. LightLoc trained on one LiDAR and run on another: over 40 % of the poses wrong, in long
+# bursts that agree with each other, and the good poses several times noisier than in-domain).
+# Only what differs from config/fusion.yaml; docs/strategies.md has the measurements.
+motion_consistency:
+  enabled: false   # its fixed sums (1 m, 0.1 rad over 10 neighbours) reject nearly every pose
+                   # of a noisier SCR; the segment filter and the gate reject the bursts
+scr_prior:
+  base_sigma_rotation_rad: 0.2   # rotations err by about 10 deg, correlated over tens of metres
