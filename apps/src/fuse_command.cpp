@@ -53,8 +53,18 @@ FuseInputs readInputs(const FuseOptions& o) {
   const std::vector<io::ScrObservation> scr = io::readScrPoses(o.scr);
   in.scr_trajectory = io::toTrajectory(scr);
   in.scr_by_frame.resize(in.slam.size());
-  for (const auto& [frame, k] :
-       io::associateByTime(io::timesOf(in.slam), io::timesOf(in.scr_trajectory))) {
+  const io::AssociationParams association;
+  const auto pairs =
+      io::associateByTime(io::timesOf(in.slam), io::timesOf(in.scr_trajectory), association);
+  if (pairs.empty() && !scr.empty() && !in.slam.empty()) {
+    char range[160];
+    std::snprintf(range, sizeof range, "SCR times %.6f..%.6f s, SLAM times %.6f..%.6f s",
+                  scr.front().t, scr.back().t, in.slam.front().t, in.slam.back().t);
+    throw Error(o.scr + ": no SCR timestamp within " +
+                std::to_string(association.max_time_difference_s) + " s of a SLAM timestamp (" +
+                range + ")");
+  }
+  for (const auto& [frame, k] : pairs) {
     ScrMeasurement m{scr[k].T_world_body, std::nullopt};
     if (scr[k].fit) {
       m.fit = ScrFit{{},

@@ -1,0 +1,142 @@
+// `lcl fuse` end to end, through the real binary: the outputs of a run on the bundled demo case,
+// and bad inputs that must fail with one line naming file:line and leave nothing in --out.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <sstream>
+
+#include "run_cli.hpp"
+
+namespace lcl::apps {
+namespace {
+
+using io::testing::TempDir;
+using testing::runLcl;
+
+const std::string kDemo = std::string(LCL_BUNDLED_DATA_DIR) + "/cases/demo/";
+
+std::size_t lineCount(const std::string& text) {
+  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+}
+
+/// 200 frames at 0.1 s, 1 m per frame along x; the SCR poses equal the SLAM ones.
+std::string straightTum(double time_offset = 0.0) {
+  std::ostringstream out;
+  out.precision(17);
+  for (int i = 0; i < 200; ++i) {
+    out << time_offset + 0.1 * i << ' ' << i << " 0 0 0 0 0 1\n";
+  }
+  return out.str();
+}
+
+/// Replaces line `line` (1-based) of `text`.
+std::string withLine(const std::string& text, int line, const std::string& replacement) {
+  std::istringstream in(text);
+  std::ostringstream out;
+  std::string current;
+  for (int k = 1; std::getline(in, current); ++k)
+    out << (k == line ? replacement : current) << '\n';
+  return out.str();
+}
+
+bool isEmptyOrAbsent(const std::string& dir) {
+  return !std::filesystem::exists(dir) || std::filesystem::is_empty(dir);
+}
+
+struct FuseRun {
+  testing::CliRun run;
+  std::string out_dir;
+};
+
+FuseRun fuse(const TempDir& dir, const std::string& slam, const std::string& scr,
+             std::vector<std::string> extra = {}) {
+  FuseRun r;
+  r.out_dir = dir.file("out");
+  std::vector<std::string> args = {"fuse", "--slam", slam, "--scr", scr, "--out", r.out_dir};
+  args.insert(args.end(), extra.begin(), extra.end());
+  r.run = runLcl(dir, args);
+  return r;
+}
+
+void expectOneErrorLine(const FuseRun& r, const std::string& location, const std::string& what) {
+  EXPECT_NE(r.run.exit_code, 0);
+  EXPECT_EQ(lineCount(r.run.err), 1u) << r.run.err;
+  EXPECT_EQ(r.run.err.rfind("lcl: error: ", 0), 0u) << r.run.err;
+  EXPECT_NE(r.run.err.find(location), std::string::npos) << r.run.err;
+  EXPECT_NE(r.run.err.find(what), std::string::npos) << r.run.err;
+  EXPECT_TRUE(isEmptyOrAbsent(r.out_dir)) << "output left in " << r.out_dir;
+}
+
+TEST(FuseCommand, WritesEveryOutputOnTheDemoCase) {
+  const TempDir dir;
+  const FuseRun r = fuse(dir, kDemo + "slam.tum", kDemo + "scr.tum", {"--gt", kDemo + "gt.tum"});
+  ASSERT_EQ(r.run.exit_code, 0) << r.run.err;
+  for (const char* name : {"fused.tum", "fused.kitti", "metrics.json", "trajectory.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(r.out_dir + "/" + name)) << name;
+  }
+  EXPECT_FALSE(std::filesystem::exists(r.out_dir + "/.lcl-fuse-staging"));
+  EXPECT_EQ(lineCount(io::testing::readText(r.out_dir + "/fused.tum")), 2000u);
+  const std::string metrics = io::testing::readText(r.out_dir + "/metrics.json");
+  for (const char* key :
+       {"\"frames\"", "\"scr_queries\"", "\"scr_priors_inserted\"", "\"slam\"", "\"scr\"",
+        "\"fused\"", "\"ate_m\"", "\"are_deg\"", "\"rte_pct_100m\"", "\"rre_deg_100m\"",
+        "\"end_point_m\"", "\"timing\"", "\"total_s\"", "\"frame_ms_p50\"", "\"frame_ms_p99\""}) {
+    EXPECT_NE(metrics.find(key), std::string::npos) << key;
+  }
+  // The table laid out like the paper's Table 1.
+  for (const char* row : {"SCR ", "SLAM ", "fused "}) {
+    EXPECT_NE(r.run.out.find(row), std::string::npos) << r.run.out;
+  }
+}
+
+TEST(FuseCommand, AcceptsQuaternionsRoundedToFourDecimals) {
+  const TempDir dir;
+  // PIN-SLAM writes 4 decimals: |q| = 1.0000135 here.
+  const std::string slam =
+      dir.write("slam.tum", withLine(straightTum(), 3, "0.2 2 0 0 0.0012 -0.0043 0.0051 1.0000"));
+  const FuseRun r = fuse(dir, slam, dir.write("scr.tum", straightTum()));
+  EXPECT_EQ(r.run.exit_code, 0) << r.run.err;
+}
+
+struct BadInput {
+  const char* name;
+  const char* slam_line_3;  // replaces line 3 of the SLAM file (nullptr: keep)
+  double scr_time_offset;
+  const char* config;  // YAML text (nullptr: none)
+  const char* location;
+  const char* what;
+};
+
+class FuseBadInput : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(FuseBadInput, FailsWithOneLineAndWritesNothing) {
+  const BadInput& c = GetParam();
+  const TempDir dir;
+  std::string slam_text = straightTum();
+  if (c.slam_line_3) slam_text = withLine(slam_text, 3, c.slam_line_3);
+  const std::string slam = dir.write("slam.tum", slam_text);
+  const std::string scr = dir.write("scr.tum", straightTum(c.scr_time_offset));
+  std::vector<std::string> extra;
+  if (c.config) extra = {"--config", dir.write("fusion.yaml", c.config)};
+  const std::string location = std::string(c.config               ? dir.file("fusion.yaml")
+                                           : c.location[0] == 'S' ? scr
+                                                                  : slam) +
+                               (c.config || c.location[0] != 'S' ? c.location : c.location + 1);
+  expectOneErrorLine(fuse(dir, slam, scr, extra), location, c.what);
+}
+
+// `location` is appended to the file name: ":3:" means file:3; a leading 'S' names the SCR file.
+INSTANTIATE_TEST_SUITE_P(
+    Inputs, FuseBadInput,
+    ::testing::Values(
+        BadInput{"WrongColumnCount", "0.2 2 0 0 0 0 1", 0.0, nullptr, ":3:", "column"},
+        BadInput{"NaN", "0.2 2 nan 0 0 0 0 1", 0.0, nullptr, ":3:", "finite"},
+        BadInput{"NonUnitQuaternion", "0.2 2 0 0 0 0 0 0.9", 0.0, nullptr, ":3:", "quaternion"},
+        BadInput{"TimeGoesBackwards", "0.05 2 0 0 0 0 0 1", 0.0, nullptr, ":3:", "time"},
+        BadInput{"NoSharedTimestamps", nullptr, 1000.0, nullptr, "S", "timestamp"},
+        BadInput{"InvalidYamlValue", nullptr, 0.0, "gate:\n  quantile: 2\n", ":2:", "quantile"}),
+    [](const ::testing::TestParamInfo<BadInput>& p) { return std::string(p.param.name); });
+
+}  // namespace
+}  // namespace lcl::apps
