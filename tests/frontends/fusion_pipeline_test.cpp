@@ -124,6 +124,49 @@ TEST(FusionPipeline, AnchorEstimateIsRobustToWrongFirstScrPoses) {
       << result.summary.T_world_odom << " priors " << result.summary.scr_priors_inserted;
 }
 
+TEST(FusionPipeline, ALoopClosureRemovesTheDriftAroundTheLoop) {
+  // A closed square, 4 x 100 frames at 1 m with four 90-degree left turns, back at the start.
+  // SLAM only (strategy none, ground-truth anchor); the loop closure ties the last frame to the
+  // first with the true relative pose, given before the frames arrive. The drift (1.5 m at the
+  // end) stays within about 15 sigmas of the loop's own noise: far beyond that the default
+  // Cauchy kernel treats the loop as an outlier and closes it only partly (docs/fusion.md).
+  const std::size_t n = 401;
+  std::vector<double> yaw_rate(n, 0.0);
+  for (std::size_t corner : {100, 200, 300, 400}) {
+    for (std::size_t j = corner - 10; j < corner; ++j) yaw_rate[j] = M_PI / 20;
+  }
+  std::vector<SE3> gt = SyntheticStream::drive(n, 1.0, yaw_rate);
+  ASSERT_LT(gt.back().translation().norm(), 5.0);  // closed up to the corner arcs
+  std::vector<SE3> slam{SE3()};
+  Vector6 drift;
+  drift << 0, 0, 0.00005, 0.001, 0, 0;
+  for (std::size_t i = 1; i < n; ++i)
+    slam.push_back(slam.back() * gt[i - 1].between(gt[i]) * SE3::Exp(drift));
+  FusionConfig config;
+  config.strategy = StrategyKind::kNone;
+  config.fusion.anchor_mode = AnchorMode::kGroundTruthFirst;
+  auto fuse = [&](bool with_loop) {
+    FusionPipeline pipeline(
+        config.fusion, makeStrategy(config),
+        [](std::size_t) { return std::optional<ScrMeasurement>(); }, gt[0]);
+    if (with_loop) {
+      pipeline.addLoopClosure(0, n - 1, gt[0].between(gt[n - 1]), Matrix6::Identity() * 1e2);
+    }
+    for (const SE3& T : slam) pipeline.addFrame(T);
+    return pipeline.finish();
+  };
+  const FusionResult open = fuse(false);
+  const FusionResult closed = fuse(true);
+  const double open_end = (open.T_world_body.back().translation() - gt.back().translation()).norm();
+  const double closed_end =
+      (closed.T_world_body.back().translation() - gt.back().translation()).norm();
+  EXPECT_GT(open_end, 1.0);
+  EXPECT_LT(closed_end, 0.1 * open_end);
+  EXPECT_LT(ate(closed.T_world_body, gt), 0.5 * ate(open.T_world_body, gt));
+  EXPECT_EQ(closed.summary.loop_closures, 1u);
+  EXPECT_EQ(open.summary.loop_closures, 0u);
+}
+
 TEST(FusionPipeline, GroundTruthAnchorNeedsTheFirstPose) {
   FusionConfig config;
   config.fusion.anchor_mode = AnchorMode::kGroundTruthFirst;
