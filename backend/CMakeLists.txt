@@ -3,6 +3,13 @@
 find_library(LCL_CHOLMOD_LIBRARY cholmod REQUIRED)
 find_path(LCL_CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_package(Ceres REQUIRED)
+# OpenMP's runtime only, to run CHOLMOD's OpenMP teams serially (src/serial_openmp.hpp); no
+# source is compiled with -fopenmp.
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+# Ceres' package links ATLAS's libf77blas, whose dgemm_ would otherwise shadow the system BLAS
+# (OpenBLAS, chosen by Debian's alternatives): the system libblas goes first on the link line,
+# kept even though no lcl object calls it directly.
+find_library(LCL_BLAS_LIBRARY NAMES libblas.so.3 blas REQUIRED)
 
 set(LCL_BACKEND_BATCH_SOURCES
   src/ceres_solver.cpp
@@ -13,6 +20,7 @@ set(LCL_BACKEND_BATCH_SOURCES
   src/marginals.cpp
   src/normal_equations.cpp
   src/params.cpp
+  src/serial_openmp.cpp
   src/solver_support.cpp
   src/sparse_cholesky.cpp
   src/summary.cpp)
@@ -28,7 +36,9 @@ set(LCL_BACKEND_INCREMENTAL_SOURCES
 lcl_add_module(backend
   SOURCES ${LCL_BACKEND_BATCH_SOURCES} ${LCL_BACKEND_INCREMENTAL_SOURCES}
   DEPENDS lcl::core lcl::factors
-  PRIVATE_DEPENDS ${LCL_CHOLMOD_LIBRARY} Ceres::ceres)
+  PRIVATE_DEPENDS ${LCL_CHOLMOD_LIBRARY}
+    -Wl,--push-state,--no-as-needed ${LCL_BLAS_LIBRARY} -Wl,--pop-state
+    Ceres::ceres ${OpenMP_gomp_LIBRARY})
 target_include_directories(lcl_backend PRIVATE ${LCL_CHOLMOD_INCLUDE_DIR})
 # The incremental smoother's constrained ordering (CSYMAMD).
 find_library(LCL_CCOLAMD_LIBRARY ccolamd REQUIRED)

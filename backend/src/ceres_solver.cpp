@@ -18,6 +18,7 @@
 
 #include "lcl/core/exceptions.hpp"
 #include "normal_equations.hpp"
+#include "serial_openmp.hpp"
 #include "solver_support.hpp"
 #include "sparse_cholesky.hpp"
 
@@ -236,7 +237,10 @@ OptimizationResult optimizeCeres(const FactorGraph& graph, const Values& initial
   options.logging_type = ceres::SILENT;
   options.minimizer_progress_to_stdout = false;
   ceres::Solver::Summary ceres_summary;
-  ceres::Solve(options, &problem, &ceres_summary);
+  {
+    const internal::SerialOpenMpScope serial;  // Ceres factorizes with the same CHOLMOD
+    ceres::Solve(options, &problem, &ceres_summary);
+  }
 
   OptimizationResult result{initial, {}};
   for (std::size_t v = 0; v < keys.size(); ++v) {

@@ -1,6 +1,7 @@
 #include "lcl/backend/levenberg_marquardt.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <utility>
 
@@ -32,6 +33,8 @@ OptimizationResult optimizeLevenbergMarquardt(const FactorGraph& graph, const Va
   int factorizations = 1;
   const bool diagonal = params.damping == Damping::kDiagonal;
   double lambda = params.lambda_initial;
+  const bool nielsen = params.lambda_update == LambdaUpdate::kNielsen;
+  double nu = 2.0;  // Nielsen's growth factor after consecutive rejections
   Values candidate = initial;
   VectorX rhs, dx;
   summary.termination = Termination::kMaxIterations;
@@ -59,11 +62,19 @@ OptimizationResult optimizeLevenbergMarquardt(const FactorGraph& graph, const Va
       if (undamped_trial) {
         undamped_trial = false;
       } else if (accepted) {
-        lambda = std::max(lambda / params.lambda_factor, params.lambda_min);
-      } else if (lambda * params.lambda_factor > params.lambda_max) {
-        break;
+        double shrink = 1.0 / params.lambda_factor;
+        if (nielsen) {
+          const double predicted = system.modelDecrease(dx);
+          const double rho = predicted > 0.0 ? (error - new_error) / predicted : 1.0;
+          shrink = std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
+          nu = 2.0;
+        }
+        lambda = std::max(lambda * shrink, params.lambda_min);
       } else {
-        lambda *= params.lambda_factor;
+        const double grow = nielsen ? nu : params.lambda_factor;
+        if (lambda * grow > params.lambda_max) break;
+        lambda *= grow;
+        if (nielsen) nu *= 2.0;
       }
     }
     if (!accepted) {

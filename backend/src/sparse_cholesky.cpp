@@ -4,6 +4,7 @@
 #include <string>
 
 #include "lcl/core/exceptions.hpp"
+#include "serial_openmp.hpp"
 
 namespace lcl::backend::internal {
 namespace {
@@ -18,6 +19,7 @@ double diagonalOf(const cholmod_sparse* A, int j) {
 
 void SparseCholesky::analyze(cholmod_sparse* A) {
   cholmod_common* c = common_.get();
+  const SerialOpenMpScope serial;
   L_ = CholmodFactor(cholmod_analyze(A, c), CholmodDeleter<cholmod_factor>{c});
   if (!L_) {
     throw NumericalError("CHOLMOD analysis failed (status " + std::to_string(c->status) + ")");
@@ -32,7 +34,10 @@ void SparseCholesky::analyze(cholmod_sparse* A) {
 
 int SparseCholesky::factorize(cholmod_sparse* A) {
   cholmod_common* c = common_.get();
-  cholmod_factorize(A, L_.get(), c);
+  {
+    const SerialOpenMpScope serial;
+    cholmod_factorize(A, L_.get(), c);
+  }
   const int* perm = static_cast<const int*>(L_->Perm);
   if (c->status == CHOLMOD_NOT_POSDEF) return perm[L_->minor];
   if (c->status < CHOLMOD_OK) {

@@ -47,6 +47,20 @@ TEST(LevenbergMarquardt, BothDampingsReachTheSameOptimum) {
   EXPECT_NEAR(e_diagonal, e_identity, 1e-4 * e_identity);
 }
 
+TEST(LevenbergMarquardt, BothLambdaRulesReachTheSameOptimum) {
+  // Noisy measurements (0.3 rad / 0.3 m) far from the 0.05 noise model: the first steps fail
+  // and lambda has to move.
+  const TestProblem p = grid(4, 4, 2, 0.3);
+  LevenbergMarquardtParams nielsen, fixed;
+  fixed.lambda_update = LambdaUpdate::kFixedFactor;
+  const OptimizationResult a = optimizeLevenbergMarquardt(p.graph, p.initial, nielsen);
+  const OptimizationResult b = optimizeLevenbergMarquardt(p.graph, p.initial, fixed);
+  EXPECT_EQ(a.summary.termination, Termination::kConverged) << a.summary.message;
+  EXPECT_EQ(b.summary.termination, Termination::kConverged) << b.summary.message;
+  EXPECT_NEAR(a.summary.final_error, b.summary.final_error, 1e-4 * b.summary.final_error);
+  EXPECT_LT(a.summary.final_error, 0.1 * a.summary.initial_error);
+}
+
 TEST(GaussNewton, ReportsIterationsAndTime) {
   const TestProblem p = noisyLoop(10, 0.02);
   const OptimizationResult result = optimizeGaussNewton(p.graph, p.initial);
