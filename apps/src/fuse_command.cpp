@@ -15,6 +15,7 @@
 
 #include "commands.hpp"
 #include "lcl/core/exceptions.hpp"
+#include "lcl/eval/error_stats.hpp"
 #include "lcl/eval/json.hpp"
 #include "lcl/eval/metrics.hpp"
 #include "lcl/eval/plot.hpp"
@@ -104,13 +105,6 @@ SE3 groundTruthAtFirstFrame(const FuseInputs& in) {
   return (*in.gt)[pairs.front().second].T_world_body;
 }
 
-double percentile(std::vector<double> values, double q) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const auto k = static_cast<std::size_t>(q * static_cast<double>(values.size() - 1) + 0.5);
-  return values[std::min(k, values.size() - 1)];
-}
-
 eval::JsonObject metricsJson(const eval::Metrics& m) {
   eval::JsonObject o;
   o.add("ate_m", m.ate_m.mean)
@@ -195,16 +189,16 @@ void runFuse(const FuseOptions& o) {
   layers.scr_points = eval::positionsOf(in.scr_trajectory);
   eval::JsonObject timing;
   timing.add("total_s", s.total_s)
-      .add("frame_ms_p50", percentile(s.frame_ms, 0.5))
-      .add("frame_ms_p99", percentile(s.frame_ms, 0.99));
+      .add("frame_ms_p50", eval::percentile(s.frame_ms, 0.5))
+      .add("frame_ms_p99", eval::percentile(s.frame_ms, 0.99));
   json.add("timing", timing);
   std::printf(
       "frames %zu, SCR queries %zu (%.2f %%), priors %zu inserted, %zu retracted; "
       "%.3f s total, %.4f / %.4f ms per frame (p50 / p99)\n",
       s.frames, s.scr_queries,
       100.0 * static_cast<double>(s.scr_queries) / static_cast<double>(s.frames),
-      s.scr_priors_inserted, s.scr_priors_retracted, s.total_s, percentile(s.frame_ms, 0.5),
-      percentile(s.frame_ms, 0.99));
+      s.scr_priors_inserted, s.scr_priors_retracted, s.total_s, eval::percentile(s.frame_ms, 0.5),
+      eval::percentile(s.frame_ms, 0.99));
 
   // Everything goes to a staging folder first; only complete outputs reach --out.
   fs::create_directories(o.out);

@@ -1,9 +1,10 @@
-// `lcl optimize`: batch pose-graph optimization of a g2o file.
+// `lcl optimize`: pose-graph optimization of a g2o file.
 //
 //   1. read the graph (optionally repairing indefinite information matrices);
 //   2. anchor the first vertex with a tight prior at its initial pose (gauge);
 //   3. initialize: the file's vertices (chained odometry) or chordal relaxation;
-//   4. solve with Gauss-Newton, Levenberg-Marquardt or Ceres;
+//   4. solve with Gauss-Newton, Levenberg-Marquardt or Ceres, or (--incremental) replay the
+//      graph through the IncrementalSmoother one vertex at a time, as iSAM2 benchmarks do;
 //   5. report on stdout, then write the optional g2o and JSON outputs, atomically.
 //
 // Errors are the edges-only objective 0.5 * sum of squared whitened residuals, the anchor
@@ -21,8 +22,10 @@
 #include "lcl/backend/ceres_solver.hpp"
 #include "lcl/backend/chordal_initialization.hpp"
 #include "lcl/backend/gauss_newton.hpp"
+#include "lcl/backend/incremental_smoother.hpp"
 #include "lcl/backend/levenberg_marquardt.hpp"
 #include "lcl/core/exceptions.hpp"
+#include "lcl/eval/error_stats.hpp"
 #include "lcl/factors/prior_factor.hpp"
 #include "lcl/io/atomic_file.hpp"
 #include "lcl/io/g2o.hpp"
@@ -40,7 +43,8 @@ struct OptimizeOptions {
   std::string solver = "lm";
   std::string init = "odometry";
   bool repair_information = false;
-  int max_iterations = 0;  // 0 = the solver's default
+  bool incremental = false;  // replay through the IncrementalSmoother instead of a batch solve
+  int max_iterations = 0;    // 0 = the solver's default
 };
 
 /// The graph as read, and the factor graphs built from it.
@@ -58,6 +62,7 @@ struct OptimizeReport {
   double final_error = 0.0;    // edges at the result
   double anchor_error = 0.0;   // the anchor prior at the result
   double init_time_s = 0.0;
+  std::vector<double> update_ms;  // --incremental: time of each update
 };
 
 double secondsSince(std::chrono::steady_clock::time_point start) {
@@ -117,8 +122,19 @@ OptimizeReport optimize(const PoseGraphProblem& problem, const OptimizeOptions& 
   const Values initial = initialGuess(problem, options);
   report.init_time_s = options.init == "odometry" ? 0.0 : secondsSince(init_start);
   report.initial_error = problem.edges.error(initial);
-  // An incremental replay (one update per vertex) would be a second branch here.
-  report.result = solveBatch(problem, initial, options);
+  if (options.incremental) {
+    const std::vector<FactorPtr> anchor = {problem.graph.factors().back()};
+    backend::ReplayResult replay =
+        backend::replayIncrementally(problem.edges.factors(), initial, anchor);
+    report.result.values = std::move(replay.values);
+    report.result.summary.iterations = static_cast<int>(replay.update_ms.size());
+    report.result.summary.termination = backend::Termination::kConverged;
+    report.result.summary.message = "replayed one update per vertex";
+    report.result.summary.solve_time_s = replay.total_time_s;
+    report.update_ms = std::move(replay.update_ms);
+  } else {
+    report.result = solveBatch(problem, initial, options);
+  }
   const backend::Summary& summary = report.result.summary;
   if (summary.termination == backend::Termination::kFailed) {
     throw Error(options.input + ": solver " + options.solver + " failed: " + summary.message);
@@ -136,10 +152,18 @@ void printSummary(const PoseGraphProblem& problem, const OptimizeOptions& option
   if (options.repair_information) {
     std::printf("  repaired information matrices: %zu\n", problem.g2o.repaired_edges);
   }
-  std::printf("  solver %s, init %s (%.3f s)\n", options.solver.c_str(), options.init.c_str(),
-              report.init_time_s);
-  std::printf("  iterations %d, termination %s\n", summary.iterations,
-              backend::toString(summary.termination));
+  if (options.incremental) {
+    std::printf("  incremental replay, init %s (%.3f s)\n", options.init.c_str(),
+                report.init_time_s);
+    std::printf("  updates %d, update p50 %.3f ms, p99 %.3f ms, max %.3f ms\n", summary.iterations,
+                eval::percentile(report.update_ms, 0.5), eval::percentile(report.update_ms, 0.99),
+                eval::percentile(report.update_ms, 1.0));
+  } else {
+    std::printf("  solver %s, init %s (%.3f s)\n", options.solver.c_str(), options.init.c_str(),
+                report.init_time_s);
+    std::printf("  iterations %d, termination %s\n", summary.iterations,
+                backend::toString(summary.termination));
+  }
   std::printf("  error %.10g -> %.10g (edges only)\n", report.initial_error, report.final_error);
   std::printf("  solve time %.3f s\n", summary.solve_time_s);
 }
@@ -172,9 +196,9 @@ void writeJson(const std::string& path, const PoseGraphProblem& problem,
                const OptimizeOptions& options, const OptimizeReport& report) {
   const backend::Summary& summary = report.result.summary;
   // Ordered as written; every value already JSON text.
-  const std::vector<std::pair<const char*, std::string>> fields = {
+  std::vector<std::pair<const char*, std::string>> fields = {
       {"input", jsonString(options.input)},
-      {"solver", jsonString(options.solver)},
+      {"solver", jsonString(options.incremental ? "incremental" : options.solver)},
       {"init", jsonString(options.init)},
       {"vertices", std::to_string(problem.g2o.values.size())},
       {"edges", std::to_string(problem.g2o.edges.size())},
@@ -189,6 +213,13 @@ void writeJson(const std::string& path, const PoseGraphProblem& problem,
       {"init_time_s", jsonNumber(report.init_time_s)},
       {"solve_time_s", jsonNumber(summary.solve_time_s)},
   };
+  if (options.incremental) {
+    fields.insert(fields.end(),
+                  {{"total_time_s", jsonNumber(summary.solve_time_s)},
+                   {"update_ms_p50", jsonNumber(eval::percentile(report.update_ms, 0.5))},
+                   {"update_ms_p99", jsonNumber(eval::percentile(report.update_ms, 0.99))},
+                   {"update_ms_max", jsonNumber(eval::percentile(report.update_ms, 1.0))}});
+  }
   io::writeFileAtomically(path, [&](std::ostream& out) {
     out << "{\n";
     for (std::size_t i = 0; i < fields.size(); ++i) {
@@ -213,7 +244,7 @@ void runOptimize(const OptimizeOptions& options) {
 
 void addOptimizeCommand(CLI::App& app) {
   auto options = std::make_shared<OptimizeOptions>();
-  CLI::App* command = app.add_subcommand("optimize", "Batch pose-graph optimization of a g2o file");
+  CLI::App* command = app.add_subcommand("optimize", "Pose-graph optimization of a g2o file");
   command->add_option("--input", options->input, "g2o file (VERTEX_SE3:QUAT / EDGE_SE3:QUAT)")
       ->required();
   command->add_option("--output", options->output, "write the optimized graph here (g2o)");
@@ -224,6 +255,8 @@ void addOptimizeCommand(CLI::App& app) {
   command->add_option("--init", options->init, "initial guess: odometry (the file's) or chordal")
       ->check(CLI::IsMember({"odometry", "chordal"}))
       ->capture_default_str();
+  command->add_flag("--incremental", options->incremental,
+                    "replay one IncrementalSmoother update per vertex (iSAM2 benchmark style)");
   command->add_flag("--repair-information", options->repair_information,
                     "raise eigenvalues below 1e-6 x the largest instead of rejecting the edge");
   command

@@ -21,6 +21,13 @@ void checkSameLength(const std::vector<SE3>& a, const std::vector<SE3>& b, const
 
 }  // namespace
 
+double percentile(std::vector<double> values, double q) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const auto k = static_cast<std::size_t>(q * static_cast<double>(values.size() - 1) + 0.5);
+  return values[std::min(k, values.size() - 1)];
+}
+
 ErrorStats computeStats(std::vector<double> errors) {
   ErrorStats stats;
   stats.count = errors.size();

@@ -155,5 +155,35 @@ TEST(OptimizeCommand, AllSolversReachTheSameOptimum) {
   EXPECT_NEAR(errors[2], errors[1], 1e-5 * errors[1]);
 }
 
+TEST(OptimizeCommand, IncrementalReplayReachesTheBatchOptimum) {
+  const TempDir dir;
+  auto run = [&](std::vector<std::string> extra, const std::string& name) {
+    std::vector<std::string> args = {"optimize",     "--input",  kPose3Example,          "--json",
+                                     dir.file(name), "--output", dir.file(name + ".g2o")};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const testing::CliRun result = runLcl(dir, args);
+    EXPECT_EQ(result.exit_code, 0) << result.err;
+    auto summary = testing::FlatJsonParser(io::testing::readText(dir.file(name))).parse();
+    EXPECT_TRUE(summary.has_value());
+    return summary.value_or(testing::FlatJson{});
+  };
+  const testing::FlatJson batch = run({}, "batch.json");
+  const testing::FlatJson replay = run({"--incremental"}, "replay.json");
+  ASSERT_FALSE(replay.empty());
+  EXPECT_EQ(replay.at("solver"), "incremental");
+  EXPECT_EQ(replay.at("iterations"), "5");  // one update per vertex
+  for (const char* field : {"total_time_s", "update_ms_p50", "update_ms_p99", "update_ms_max"}) {
+    ASSERT_EQ(replay.count(field), 1u) << field;
+    EXPECT_GE(std::stod(replay.at(field)), 0.0) << field;
+  }
+  EXPECT_LE(std::stod(replay.at("update_ms_p50")), std::stod(replay.at("update_ms_max")));
+  // Variables whose linearization point is within the relinearization threshold (0.1) of the
+  // estimate are not relinearized, which leaves this small, badly initialized graph 1.3 % above
+  // the batch optimum (the shared graphs end within 0.01 %: docs/benchmarks.md).
+  const double batch_error = std::stod(batch.at("final_error"));
+  EXPECT_NEAR(std::stod(replay.at("final_error")), batch_error, 0.02 * batch_error);
+  EXPECT_EQ(io::readG2o(dir.file("replay.json.g2o")).values.size(), 5u);
+}
+
 }  // namespace
 }  // namespace lcl::apps

@@ -23,6 +23,10 @@ struct ErrorStats {
 /// of the two middle values.
 ErrorStats computeStats(std::vector<double> errors);
 
+/// The q-quantile of `values` (0 <= q <= 1) by the nearest rank `round(q (n - 1))` of the
+/// sorted values; 0 if empty. Used for per-frame and per-update time percentiles.
+double percentile(std::vector<double> values, double q);
+
 /// `||t_est[k] - t_gt[k]||` (m) per pair; throws InvalidArgument if the lengths differ.
 std::vector<double> translationErrors(const std::vector<SE3>& T_world_est,
                                       const std::vector<SE3>& T_world_gt);
