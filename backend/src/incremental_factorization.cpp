@@ -83,10 +83,10 @@ void IncrementalSmoother::State::accumulateFactor(FactorId id, double sign) {
 }
 
 void IncrementalSmoother::State::throwIndeterminant(int j) const {
-  throw IndeterminantSystem("IncrementalSmoother: the linear system is singular at variable " +
+  throw IndeterminantSystem("IncrementalSmoother: indeterminant linear system: variable " +
                             nodes[j].key.toString() +
-                            ": it (or the whole graph, a gauge freedom) is not constrained; "
-                            "did you forget a prior or a factor on it?");
+                            " (or the whole graph, a gauge freedom) is not constrained; "
+                            "did you forget a prior?");
 }
 
 namespace {

@@ -113,7 +113,8 @@ TEST_P(BatchSolverTest, RobustKernelRejectsTheWrongLoopClosure) {
 
 INSTANTIATE_TEST_SUITE_P(AllSolvers, BatchSolverTest,
                          ::testing::Values(SolverKind::kGaussNewton,
-                                           SolverKind::kLevenbergMarquardt, SolverKind::kCeres),
+                                           SolverKind::kLevenbergMarquardt, SolverKind::kCeres,
+                                           SolverKind::kIncremental),
                          [](const auto& param_info) { return nameOf(param_info.param); });
 
 }  // namespace
