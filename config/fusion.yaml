@@ -67,6 +67,10 @@ retraction:                # re-check of inserted priors, removal by FactorId
   recheck_after_frames: 30
   quantile: 0.9999
 
+loops:                     # --loops: LoopClosureFactor weighting (fusion_pipeline.hpp)
+  kernel: huber            # convex: closes a true loop after long drift; cauchy all but ignores it
+  kernel_parameter: 1.345
+
 smoother:
   relinearize_threshold: 0.1
   relinearize_skip: 1

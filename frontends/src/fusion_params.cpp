@@ -27,6 +27,10 @@ void ScrPriorParams::validate() const {
   if (kernel != "none") makeRobustKernel(kernel, kernel_parameter);  // throws if invalid
 }
 
+void LoopClosureParams::validate() const {
+  if (kernel != "none") makeRobustKernel(kernel, kernel_parameter);  // throws if invalid
+}
+
 void RetractionParams::validate() const {
   if (recheck_after_frames < 0) {
     throw InvalidArgument("retraction recheck_after_frames must be >= 0, got " +
@@ -44,6 +48,7 @@ void FusionParams::validate() const {
   requirePositive("first_pose_sigma_rad", first_pose_sigma_rad);
   requirePositive("first_pose_sigma_m", first_pose_sigma_m);
   retraction.validate();
+  loops.validate();
   smoother.validate();
   if (log_every_frames < 1) {
     throw InvalidArgument("log_every_frames must be >= 1, got " + std::to_string(log_every_frames));

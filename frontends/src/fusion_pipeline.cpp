@@ -53,6 +53,7 @@ struct FusionPipeline::Impl final : FrameAccess {
   backend::IncrementalSmoother smoother;
   ScrCovarianceModel covariance_model;
   RobustKernelPtr scr_kernel;
+  RobustKernelPtr loop_kernel;
   NoiseModel odometry_noise;
   Matrix6 fixed_scr_covariance;
 
@@ -86,6 +87,9 @@ struct FusionPipeline::Impl final : FrameAccess {
         covariance_model(ScrCovarianceModel::ScaledBase(p.scr.covariance)),
         scr_kernel(p.scr.kernel == "none" ? nullptr
                                           : makeRobustKernel(p.scr.kernel, p.scr.kernel_parameter)),
+        loop_kernel(p.loops.kernel == "none"
+                        ? nullptr
+                        : makeRobustKernel(p.loops.kernel, p.loops.kernel_parameter)),
         odometry_noise(poseNoise(p.odometry.rotation_sigma_rad, p.odometry.translation_sigma_m)) {
     if (!scr_source) throw InvalidArgument("FusionPipeline: scr_source is empty");
     if (params.anchor_mode == AnchorMode::kGroundTruthFirst && !T_world_body_first) {
@@ -195,7 +199,8 @@ struct FusionPipeline::Impl final : FrameAccess {
         continue;
       }
       factors.push_back(std::make_shared<LoopClosureFactor>(
-          X(it->i), X(it->j), it->T_i_j, NoiseModel::FromInformation(it->information)));
+          X(it->i), X(it->j), it->T_i_j, NoiseModel::FromInformation(it->information),
+          loop_kernel));
       ++summary.loop_closures;
       it = loops.erase(it);
     }

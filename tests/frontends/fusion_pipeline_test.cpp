@@ -127,9 +127,9 @@ TEST(FusionPipeline, AnchorEstimateIsRobustToWrongFirstScrPoses) {
 TEST(FusionPipeline, ALoopClosureRemovesTheDriftAroundTheLoop) {
   // A closed square, 4 x 100 frames at 1 m with four 90-degree left turns, back at the start.
   // SLAM only (strategy none, ground-truth anchor); the loop closure ties the last frame to the
-  // first with the true relative pose, given before the frames arrive. The drift (1.5 m at the
-  // end) stays within about 15 sigmas of the loop's own noise: far beyond that the default
-  // Cauchy kernel treats the loop as an outlier and closes it only partly (docs/fusion.md).
+  // first with the true relative pose (1 cm / 0.01 rad), given before the frames arrive. The
+  // drift (about 8 m at the end) is 800 sigmas of the loop's own noise: the pipeline's Huber
+  // kernel still closes it, where LoopClosureFactor's Cauchy default leaves it half open.
   const std::size_t n = 401;
   std::vector<double> yaw_rate(n, 0.0);
   for (std::size_t corner : {100, 200, 300, 400}) {
@@ -139,29 +139,34 @@ TEST(FusionPipeline, ALoopClosureRemovesTheDriftAroundTheLoop) {
   ASSERT_LT(gt.back().translation().norm(), 5.0);  // closed up to the corner arcs
   std::vector<SE3> slam{SE3()};
   Vector6 drift;
-  drift << 0, 0, 0.00005, 0.001, 0, 0;
+  drift << 0, 0, 0.0003, 0.004, 0, 0;
   for (std::size_t i = 1; i < n; ++i)
     slam.push_back(slam.back() * gt[i - 1].between(gt[i]) * SE3::Exp(drift));
   FusionConfig config;
   config.strategy = StrategyKind::kNone;
   config.fusion.anchor_mode = AnchorMode::kGroundTruthFirst;
-  auto fuse = [&](bool with_loop) {
+  auto fuse = [&](bool with_loop, const std::string& kernel = "huber") {
+    config.fusion.loops.kernel = kernel;
     FusionPipeline pipeline(
         config.fusion, makeStrategy(config),
         [](std::size_t) { return std::optional<ScrMeasurement>(); }, gt[0]);
     if (with_loop) {
-      pipeline.addLoopClosure(0, n - 1, gt[0].between(gt[n - 1]), Matrix6::Identity() * 1e2);
+      pipeline.addLoopClosure(0, n - 1, gt[0].between(gt[n - 1]), Matrix6::Identity() * 1e4);
     }
     for (const SE3& T : slam) pipeline.addFrame(T);
     return pipeline.finish();
   };
   const FusionResult open = fuse(false);
   const FusionResult closed = fuse(true);
+  const FusionResult cauchy = fuse(true, "cauchy");
   const double open_end = (open.T_world_body.back().translation() - gt.back().translation()).norm();
   const double closed_end =
       (closed.T_world_body.back().translation() - gt.back().translation()).norm();
-  EXPECT_GT(open_end, 1.0);
+  EXPECT_GT(open_end, 5.0);
   EXPECT_LT(closed_end, 0.1 * open_end);
+  const double cauchy_end =
+      (cauchy.T_world_body.back().translation() - gt.back().translation()).norm();
+  EXPECT_GT(cauchy_end, 0.3 * open_end);  // why the pipeline does not use Cauchy for loops
   EXPECT_LT(ate(closed.T_world_body, gt), 0.5 * ate(open.T_world_body, gt));
   EXPECT_EQ(closed.summary.loop_closures, 1u);
   EXPECT_EQ(open.summary.loop_closures, 0u);

@@ -53,6 +53,9 @@ TEST(StrategyConfig, TheShippedFilesLoad) {
   const FusionConfig no_segment = parseFusionConfig("segment: {enabled: false}\n");
   EXPECT_EQ(makeStrategy(no_segment).name(), "dense+motion_consistency+mahalanobis_gate");
   EXPECT_NE(errorOf("segment:\n  release_sigmas: 0\n").find("test.yaml:2:"), std::string::npos);
+  EXPECT_EQ(defaults.fusion.loops.kernel, "huber");
+  EXPECT_EQ(parseFusionConfig("loops: {kernel: cauchy}\n").fusion.loops.kernel, "cauchy");
+  EXPECT_NE(errorOf("loops:\n  kernel: bogus\n").find("test.yaml:2:"), std::string::npos);
 }
 
 TEST(StrategyConfig, NamesTheKeyTheValueAndTheLine) {

@@ -156,7 +156,7 @@ FusionConfig parseFusionConfig(const std::string& yaml_text, const std::string& 
   top.validate([&] { c.strategy = parseStrategyKind(strategy); });
   top.rejectUnknownKeys({"odometry", "scr_prior", "anchor", "interval", "turning", "uncertainty",
                          "motion_consistency", "window_mean", "segment", "gate", "retraction",
-                         "smoother"});
+                         "loops", "smoother"});
 
   FusionParams& f = c.fusion;
   SectionReader odometry(source, root, "odometry");
@@ -246,6 +246,12 @@ FusionConfig parseFusionConfig(const std::string& yaml_text, const std::string& 
   retraction.read("quantile", f.retraction.quantile);
   retraction.rejectUnknownKeys();
   retraction.validate([&] { f.retraction.validate(); });
+
+  SectionReader loops(source, root, "loops");
+  loops.read("kernel", f.loops.kernel);
+  loops.read("kernel_parameter", f.loops.kernel_parameter);
+  loops.rejectUnknownKeys();
+  loops.validate([&] { f.loops.validate(); });
 
   SectionReader smoother(source, root, "smoother");
   smoother.read("relinearize_threshold", f.smoother.relinearize_threshold);

@@ -44,6 +44,17 @@ struct ScrPriorParams {
   void validate() const;
 };
 
+/// How loop closures are weighted. The kernel acts on the loop's whitened residual at the
+/// current estimate: Huber (convex) still closes a true loop whose discrepancy after a long
+/// drift is many times its stated noise, where a redescending kernel (Cauchy, the library
+/// default of LoopClosureFactor) would all but ignore it; a wrong loop pulls with a bounded
+/// force. "none" for a Gaussian loop.
+struct LoopClosureParams {
+  std::string kernel = "huber";
+  double kernel_parameter = 1.345;
+  void validate() const;
+};
+
 enum class AnchorMode {
   kEstimate,          ///< consensus of the first SCR poses (anchor.hpp)
   kGroundTruthFirst,  ///< the ground-truth first pose, tight prior on X(0) (paper setup)
@@ -68,6 +79,7 @@ struct FusionParams {
   double first_pose_sigma_rad = 1e-3;
   double first_pose_sigma_m = 1e-3;
   RetractionParams retraction;
+  LoopClosureParams loops;
   backend::IncrementalSmootherParams smoother;
   /// Frames between two progress messages to the logger.
   int log_every_frames = 1000;
