@@ -3,9 +3,9 @@
 find_library(LCL_CHOLMOD_LIBRARY cholmod REQUIRED)
 find_path(LCL_CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_package(Ceres REQUIRED)
-# OpenMP's runtime only, to run CHOLMOD's OpenMP teams serially (src/serial_openmp.hpp); no
-# source is compiled with -fopenmp.
-find_package(OpenMP REQUIRED COMPONENTS CXX)
+# The OpenMP runtime CHOLMOD itself uses (libgomp), to run its teams serially
+# (src/serial_openmp.hpp); no source is compiled with -fopenmp.
+find_library(LCL_GOMP_LIBRARY NAMES libgomp.so.1 gomp REQUIRED)
 # Ceres' package links ATLAS's libf77blas, whose dgemm_ would otherwise shadow the system BLAS
 # (OpenBLAS, chosen by Debian's alternatives): the system libblas goes first on the link line,
 # kept even though no lcl object calls it directly.
@@ -38,7 +38,7 @@ lcl_add_module(backend
   DEPENDS lcl::core lcl::factors
   PRIVATE_DEPENDS ${LCL_CHOLMOD_LIBRARY}
     -Wl,--push-state,--no-as-needed ${LCL_BLAS_LIBRARY} -Wl,--pop-state
-    Ceres::ceres ${OpenMP_gomp_LIBRARY})
+    Ceres::ceres ${LCL_GOMP_LIBRARY})
 target_include_directories(lcl_backend PRIVATE ${LCL_CHOLMOD_INCLUDE_DIR})
 # The incremental smoother's constrained ordering (CSYMAMD).
 find_library(LCL_CCOLAMD_LIBRARY ccolamd REQUIRED)

@@ -123,7 +123,11 @@ OptimizeReport optimize(const PoseGraphProblem& problem, const OptimizeOptions& 
   report.init_time_s = options.init == "odometry" ? 0.0 : secondsSince(init_start);
   report.initial_error = problem.edges.error(initial);
   if (options.incremental) {
-    const std::vector<FactorPtr> anchor = {problem.graph.factors().back()};
+    // The replay adds vertices in key order, so its anchor is the smallest key (the first
+    // vertex in every shared graph).
+    const Key first = initial.keys().front();
+    const std::vector<FactorPtr> anchor = {std::make_shared<PriorFactor>(
+        first, initial.at<SE3>(first), NoiseModel::Isotropic(6, kAnchorSigma))};
     backend::ReplayResult replay =
         backend::replayIncrementally(problem.edges.factors(), initial, anchor);
     report.result.values = std::move(replay.values);
@@ -140,7 +144,8 @@ OptimizeReport optimize(const PoseGraphProblem& problem, const OptimizeOptions& 
     throw Error(options.input + ": solver " + options.solver + " failed: " + summary.message);
   }
   report.final_error = problem.edges.error(report.result.values);
-  report.anchor_error = problem.graph.error(report.result.values) - report.final_error;
+  report.anchor_error =
+      options.incremental ? 0.0 : problem.graph.error(report.result.values) - report.final_error;
   return report;
 }
 
@@ -248,21 +253,23 @@ void addOptimizeCommand(CLI::App& app) {
   command->add_option("--input", options->input, "g2o file (VERTEX_SE3:QUAT / EDGE_SE3:QUAT)")
       ->required();
   command->add_option("--output", options->output, "write the optimized graph here (g2o)");
-  command->add_option("--solver", options->solver, "gn, lm or ceres")
-      ->check(CLI::IsMember({"gn", "lm", "ceres"}))
-      ->capture_default_str();
+  CLI::Option* solver = command->add_option("--solver", options->solver, "gn, lm or ceres")
+                            ->check(CLI::IsMember({"gn", "lm", "ceres"}))
+                            ->capture_default_str();
   command->add_option("--json", options->json, "write a JSON summary here");
   command->add_option("--init", options->init, "initial guess: odometry (the file's) or chordal")
       ->check(CLI::IsMember({"odometry", "chordal"}))
       ->capture_default_str();
-  command->add_flag("--incremental", options->incremental,
-                    "replay one IncrementalSmoother update per vertex (iSAM2 benchmark style)");
+  CLI::Option* incremental =
+      command->add_flag("--incremental", options->incremental,
+                        "replay one IncrementalSmoother update per vertex (iSAM2 benchmark style)");
   command->add_flag("--repair-information", options->repair_information,
                     "raise eigenvalues below 1e-6 x the largest instead of rejecting the edge");
-  command
-      ->add_option("--max-iterations", options->max_iterations,
-                   "iteration budget (default: the solver's)")
-      ->check(CLI::PositiveNumber);
+  CLI::Option* max_iterations = command
+                                    ->add_option("--max-iterations", options->max_iterations,
+                                                 "iteration budget (default: the solver's)")
+                                    ->check(CLI::PositiveNumber);
+  incremental->excludes(solver)->excludes(max_iterations);
   command->callback([options] { runOptimize(*options); });
 }
 

@@ -64,16 +64,17 @@ OptimizationResult optimizeLevenbergMarquardt(const FactorGraph& graph, const Va
       } else if (accepted) {
         double shrink = 1.0 / params.lambda_factor;
         if (nielsen) {
+          // A model that predicts no decrease says nothing about the step: keep lambda.
           const double predicted = system.modelDecrease(dx);
-          const double rho = predicted > 0.0 ? (error - new_error) / predicted : 1.0;
-          shrink = std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
+          const double rho = (error - new_error) / predicted;
+          shrink = predicted > 0.0 ? std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3)) : 1.0;
           nu = 2.0;
         }
-        lambda = std::max(lambda * shrink, params.lambda_min);
+        lambda = std::clamp(lambda * shrink, params.lambda_min, params.lambda_max);
+      } else if (lambda >= params.lambda_max) {
+        break;
       } else {
-        const double grow = nielsen ? nu : params.lambda_factor;
-        if (lambda * grow > params.lambda_max) break;
-        lambda *= grow;
+        lambda = std::min(lambda * (nielsen ? nu : params.lambda_factor), params.lambda_max);
         if (nielsen) nu *= 2.0;
       }
     }

@@ -5,9 +5,9 @@
 /// a 2-core machine the oversubscribed teams spend most of their time waking each other: 10 LM
 /// iterations on the repaired cubicle graph take 7.1 s with them and 2.6 s without
 /// (docs/benchmarks.md). While a SerialOpenMpScope lives, parallel regions that the calling
-/// thread starts run with one thread (max-active-levels 0); the previous setting is restored.
-/// The setting is process-wide in libgomp, so a user's OpenMP region started by another thread
-/// at the same moment also runs serially.
+/// thread starts run with one thread (max-active-levels 0); when the last open scope (of any
+/// thread) closes, the previous setting is restored. The setting is process-wide in libgomp, so
+/// a user's OpenMP region started by another thread meanwhile also runs serially.
 
 namespace lcl::backend::internal {
 
@@ -17,9 +17,6 @@ class SerialOpenMpScope {
   ~SerialOpenMpScope();
   SerialOpenMpScope(const SerialOpenMpScope&) = delete;
   SerialOpenMpScope& operator=(const SerialOpenMpScope&) = delete;
-
- private:
-  int saved_max_active_levels_;
 };
 
 }  // namespace lcl::backend::internal

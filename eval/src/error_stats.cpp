@@ -22,6 +22,9 @@ void checkSameLength(const std::vector<SE3>& a, const std::vector<SE3>& b, const
 }  // namespace
 
 double percentile(std::vector<double> values, double q) {
+  if (!(q >= 0.0 && q <= 1.0)) {
+    throw InvalidArgument("percentile: q must be in [0, 1], got " + std::to_string(q));
+  }
   if (values.empty()) return 0.0;
   std::sort(values.begin(), values.end());
   const auto k = static_cast<std::size_t>(q * static_cast<double>(values.size() - 1) + 0.5);

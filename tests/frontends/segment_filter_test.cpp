@@ -80,11 +80,44 @@ TEST(SegmentFilter, ReleasesASuspectSegmentOnceTheEstimateIsUncertainEnough) {
   SyntheticStream stream = streamWithBurst(8.0);
   SegmentFilter filter(SegmentFilterParams{});
   for (std::size_t i = 0; i < 50; ++i) {
-    filter.observe(i, filter.check(stream, i, *stream.scr(i)).accepted);
+    const bool accepted = filter.check(stream, i, *stream.scr(i)).accepted;
+    EXPECT_EQ(accepted, i < 40) << "frame " << i;
+    filter.observe(i, accepted);
   }
-  // RMS position sigma sqrt(3 * 25) = 8.7 m now covers the 8 m jump.
+  // RMS position error sqrt(3 * 25) = 8.7 m now covers the 8 m jump.
   stream.setMarginal(Matrix6::Identity() * 25.0);
   EXPECT_TRUE(filter.check(stream, 50, *stream.scr(50)).accepted);
+}
+
+TEST(SegmentFilter, KeepsTheSuspicionAcrossAGapInTheScrStream) {
+  SyntheticStream stream = streamWithBurst(8.0);
+  for (std::size_t i = 45; i < 51; ++i) stream.dropScr(i);  // 6 frames without a pose
+  const std::vector<bool> accepted = acceptedFrames(stream, {});
+  ASSERT_EQ(accepted.size(), 100u);  // frames without a pose are decided as "no_scr_pose"
+  for (std::size_t i = 0; i < 100; ++i) {
+    EXPECT_EQ(accepted[i], i < 40 || i >= 60) << "frame " << i;
+  }
+}
+
+TEST(SegmentFilter, ARotationJumpIsReleasedOnlyByRotationUncertainty) {
+  // A burst that is the right place but turned by 0.6 rad: no translation jump at all.
+  SyntheticStream stream(SyntheticStream::drive(60, 1.0, {}));
+  Vector6 turned = Vector6::Zero();
+  turned[2] = 0.6;
+  for (std::size_t i = 40; i < 60; ++i) stream.setScrError(i, turned);
+  SegmentFilter filter(SegmentFilterParams{});
+  for (std::size_t i = 0; i < 50; ++i) {
+    const bool accepted = filter.check(stream, i, *stream.scr(i)).accepted;
+    EXPECT_EQ(accepted, i < 40) << "frame " << i;
+    filter.observe(i, accepted);
+  }
+  Matrix6 marginal = Matrix6::Identity() * 0.01;
+  marginal.block<3, 3>(3, 3) = Matrix3::Identity() * 100.0;  // large position uncertainty only
+  stream.setMarginal(marginal);
+  EXPECT_FALSE(filter.check(stream, 50, *stream.scr(50)).accepted);
+  marginal.block<3, 3>(0, 0) = Matrix3::Identity() * 0.25;  // RMS rotation error 0.87 rad
+  stream.setMarginal(marginal);
+  EXPECT_TRUE(filter.check(stream, 51, *stream.scr(51)).accepted);
 }
 
 TEST(SegmentFilter, AcceptsAJumpTowardsTheEstimate) {

@@ -1,5 +1,6 @@
 #include "lcl/frontends/strategies/segment_filter.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -54,18 +55,23 @@ FilterVerdict SegmentFilter::check(FrameAccess& frames, std::size_t i, const Scr
       suspect_ = segment_accepted_ > 0 &&
                  innovation(frames, i, scr) > innovation(frames, previous_frame_, previous_scr_);
       suspect_jump_m_ = verdict.translation_stat;
+      suspect_jump_rad_ = verdict.rotation_stat;
     }
+  } else if (suspect_ && has_previous_) {
+    // A gap in the SCR stream inside a suspect segment: the suspicion holds unless the new pose
+    // lies closer to the estimate than the last suspect one (the burst ended in the gap).
+    suspect_ = innovation(frames, i, scr) >= innovation(frames, previous_frame_, previous_scr_);
   }
   if (new_segment) {
-    if (!linked) suspect_ = false;
     ++segments_;
-    segment_start_ = i;
     segment_accepted_ = 0;
   }
   // Released once the estimate is uncertain enough for the jump to be its own drift.
-  if (suspect_ &&
-      params_.release_sigmas * positionSigma(frames.marginalCovariance(i)) >= suspect_jump_m_) {
-    suspect_ = false;
+  if (suspect_) {
+    const Matrix6 marginal = frames.marginalCovariance(i);
+    const double rotation_sigma = std::sqrt(std::max(0.0, marginal.block<3, 3>(0, 0).trace()));
+    suspect_ = params_.release_sigmas * positionSigma(marginal) < suspect_jump_m_ ||
+               params_.release_sigmas * rotation_sigma < suspect_jump_rad_;
   }
   has_previous_ = true;
   previous_frame_ = i;
@@ -74,8 +80,8 @@ FilterVerdict SegmentFilter::check(FrameAccess& frames, std::size_t i, const Scr
   return verdict;
 }
 
-void SegmentFilter::observe(std::size_t frame, bool accepted) {
-  if (accepted && has_previous_ && frame >= segment_start_) ++segment_accepted_;
+void SegmentFilter::observe(std::size_t /*frame*/, bool accepted) {
+  if (accepted) ++segment_accepted_;
 }
 
 }  // namespace lcl::frontends

@@ -24,7 +24,8 @@ struct ErrorStats {
 ErrorStats computeStats(std::vector<double> errors);
 
 /// The q-quantile of `values` (0 <= q <= 1) by the nearest rank `round(q (n - 1))` of the
-/// sorted values; 0 if empty. Used for per-frame and per-update time percentiles.
+/// sorted values; 0 if empty. Throws InvalidArgument for q outside [0, 1]. Used for per-frame
+/// and per-update time percentiles (finite values).
 double percentile(std::vector<double> values, double q);
 
 /// `||t_est[k] - t_gt[k]||` (m) per pair; throws InvalidArgument if the lengths differ.

@@ -11,8 +11,11 @@
 /// from the fused estimate than that segment's last pose is suspect: the fused estimate, which
 /// followed the trusted segment, says the jump went wrong. Every pose of a suspect segment is
 /// rejected until the estimate has become uncertain enough for the jump to be its own drift
-/// (`release_sigmas` RMS position sigmas of the marginal cover the jump); after that, or in any
-/// other segment, the filter passes and the Mahalanobis gate decides pose by pose.
+/// (`release_sigmas` times the marginal's RMS position and rotation errors, sqrt of the traces,
+/// cover the jump's translation and rotation); after that, or in any other segment, the filter
+/// passes and the Mahalanobis gate decides pose by pose. A gap in the SCR stream longer than
+/// `max_link_gap_frames` inside a suspect segment keeps the suspicion, unless the first pose
+/// after it lies closer to the estimate than the last one before it.
 ///
 /// A burst ends with a jump back from a segment without priors, which the filter passes, so
 /// the true poses after it are judged by the gate against the estimate that odometry carried
@@ -33,8 +36,8 @@ struct SegmentFilterParams {
   double jump_rotation_rad = 0.25;
   /// Consecutive candidates further apart than this are not compared (no jump test).
   int max_link_gap_frames = 5;
-  /// A suspect segment is released (judged by the gate) once this many RMS position sigmas of
-  /// the frame's marginal cover the jump's translation.
+  /// A suspect segment is released (judged by the gate) once this many RMS errors of the frame's
+  /// marginal cover the jump's translation (position block) and rotation (rotation block).
   double release_sigmas = 1.0;
   /// Throws InvalidArgument naming the parameter and value (thresholds > 0, frames >= 1).
   void validate() const;
@@ -60,11 +63,11 @@ class SegmentFilter final : public Filter {
   std::size_t previous_frame_ = 0;
   ScrMeasurement previous_scr_;
   std::size_t segments_ = 0;
-  std::size_t segment_start_ = 0;
   /// Priors accepted from the current segment.
   std::size_t segment_accepted_ = 0;
   bool suspect_ = false;
   double suspect_jump_m_ = 0.0;
+  double suspect_jump_rad_ = 0.0;
 };
 
 }  // namespace lcl::frontends
