@@ -64,6 +64,7 @@ inline OptimizationResult solveIncrementally(const FactorGraph& graph, const Val
     smoother.update(due[r], value);
     ++result.summary.iterations;
   }
+  result.summary.termination = Termination::kMaxIterations;
   for (int extra = 0; extra < 50; ++extra) {
     const Values before = smoother.estimate();
     smoother.update({}, {});
@@ -74,11 +75,13 @@ inline OptimizationResult solveIncrementally(const FactorGraph& graph, const Val
           change,
           before.at<SE3>(key).localCoordinates(smoother.estimate<SE3>(key)).cwiseAbs().maxCoeff());
     }
-    if (change < 1e-12) break;
+    if (change < 1e-12) {
+      result.summary.termination = Termination::kConverged;
+      break;
+    }
   }
   result.values = smoother.estimate();
   result.summary.final_error = graph.error(result.values);
-  result.summary.termination = Termination::kConverged;
   result.summary.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
