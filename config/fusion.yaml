@@ -37,7 +37,7 @@ turning:                   # paper eq. (1), Table 3 first configuration
 
 uncertainty:               # beyond the paper
   sigma_budget_m: 0.8
-  min_gap_frames: 40
+  min_gap_frames: 50
 
 motion_consistency:        # paper section 3.1 (dense); window_len is l
   enabled: true

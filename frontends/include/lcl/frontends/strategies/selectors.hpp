@@ -80,7 +80,7 @@ struct UncertaintySelectorParams {
   double sigma_budget_m = 0.8;
   /// At least this many frames between two queries, so that a rejected pose (a burst of wrong
   /// SCR output) does not turn into a query on every frame.
-  int min_gap_frames = 40;
+  int min_gap_frames = 50;
   /// Throws InvalidArgument naming the parameter and value.
   void validate() const;
 };
