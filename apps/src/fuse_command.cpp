@@ -87,7 +87,11 @@ frontends::FusionConfig makeConfig(const FuseOptions& o) {
   if (o.interval > 0) c.interval_frames = o.interval;
   if (o.anchor == "gt-first") c.fusion.anchor_mode = frontends::AnchorMode::kGroundTruthFirst;
   if (o.anchor == "estimate") c.fusion.anchor_mode = frontends::AnchorMode::kEstimate;
-  if (o.no_gate) c.gate_enabled = false;
+  if (o.no_gate) {  // the paper's filters only
+    c.gate_enabled = false;
+    c.segment_enabled = false;
+    c.motion_consistency.bypass_sigma_m = 0.0;
+  }
   c.validate();
   return c;
 }
@@ -238,7 +242,10 @@ void addFuseCommand(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--anchor", options->anchor, "world frame: estimate (default) | gt-first")
       ->check(CLI::IsMember({"estimate", "gt-first"}));
-  cmd->add_flag("--no-gate", options->no_gate, "disable the Mahalanobis gate");
+  cmd->add_flag(
+      "--no-gate", options->no_gate,
+      "the paper's filters only: no Mahalanobis gate, segment filter or motion-consistency "
+      "bypass");
   cmd->add_option("--out", options->out, "output folder")->required();
   cmd->callback([options] { runFuse(*options); });
 }

@@ -111,6 +111,20 @@ TEST(MotionConsistencyFilter, AcceptsConsistentPosesAndRejectsAnOutlier) {
   EXPECT_NEAR(rotated.rotation_stat, 10 * 0.2, 1e-9);
 }
 
+TEST(MotionConsistencyFilter, IsBypassedWhenTheEstimateIsUncertain) {
+  SyntheticStream stream(SyntheticStream::drive(40, 1.0, {}));
+  stream.setScrError(20, tangent(0, 0, 0, 0, 2.0, 0));  // 2 m sideways: fails the test
+  WindowFilterParams params{11, 1.0, 0.1};
+  params.bypass_sigma_m = 0.8;
+  MotionConsistencyFilter filter(params);
+  stream.setMarginal(Matrix6::Identity() * 0.01);  // RMS position error 0.17 m: tested
+  EXPECT_FALSE(filter.check(stream, 20, *stream.scr(20)).accepted);
+  stream.setMarginal(Matrix6::Identity() * 0.25);  // 0.87 m: bypassed, left to the gate
+  EXPECT_TRUE(filter.check(stream, 20, *stream.scr(20)).accepted);
+  params.bypass_sigma_m = -1.0;
+  EXPECT_THROW(MotionConsistencyFilter{params}, InvalidArgument);
+}
+
 TEST(MotionConsistencyFilter, CannotSeeAnOffsetSharedByTheWholeWindow) {
   // One wrong place seen for many frames: every SCR pose 3 m off the same way. The relative
   // motions agree, so the consistency test passes; the gate (below) must catch it.

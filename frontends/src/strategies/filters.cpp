@@ -52,6 +52,10 @@ void WindowFilterParams::validate() const {
     throw InvalidArgument("uncertainty_scale must be >= 0 and finite, got " +
                           std::to_string(uncertainty_scale));
   }
+  if (!(bypass_sigma_m >= 0.0) || !std::isfinite(bypass_sigma_m)) {
+    throw InvalidArgument("bypass_sigma_m must be >= 0 and finite, got " +
+                          std::to_string(bypass_sigma_m));
+  }
 }
 
 MotionConsistencyFilter::MotionConsistencyFilter(const WindowFilterParams& params)
@@ -61,6 +65,12 @@ MotionConsistencyFilter::MotionConsistencyFilter(const WindowFilterParams& param
 
 FilterVerdict MotionConsistencyFilter::check(FrameAccess& frames, std::size_t i,
                                              const ScrMeasurement& scr) {
+  if (params_.bypass_sigma_m > 0.0 &&
+      positionSigma(frames.marginalCovariance(i)) > params_.bypass_sigma_m) {
+    FilterVerdict bypassed;
+    bypassed.accepted = true;
+    return bypassed;
+  }
   const WindowRange range = windowAround(frames, i, half_window_);
   const SE3& T_slam_i = frames.slamPose(i);
   double scr_distance = 0.0, scr_angle = 0.0, slam_distance = 0.0, slam_angle = 0.0;

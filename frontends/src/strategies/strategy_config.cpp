@@ -95,6 +95,7 @@ void readWindow(const std::string& source, const YAML::Node& root, const char* s
   r.read("translation_thresh_m", p.translation_thresh_m);
   r.read("rotation_thresh_rad", p.rotation_thresh_rad);
   if (std::string(section) == "window_mean") r.read("uncertainty_scale", p.uncertainty_scale);
+  if (std::string(section) == "motion_consistency") r.read("bypass_sigma_m", p.bypass_sigma_m);
   r.rejectUnknownKeys();
   r.validate([&] { p.validate(); });
 }

@@ -45,7 +45,14 @@ struct WindowFilterParams {
   /// many marginal sigmas of the centre frame's estimate (RMS position sigma, m; RMS rotation
   /// sigma, rad), since between sparse priors the fused estimate drifts by more than 1 m.
   double uncertainty_scale = 0.0;
-  /// Throws InvalidArgument naming the parameter and value (window_len >= 1, thresholds > 0).
+  /// MotionConsistencyFilter only (0 = the paper: never): when the RMS position error of the
+  /// frame's marginal (positionSigma) exceeds this (m), the test is skipped and the pose goes on
+  /// to the Mahalanobis gate. The test picks the best poses while the estimate is confident;
+  /// read literally it can reject SGLoc-like poses for hundreds of frames, and a gated pose is
+  /// then worth more than none.
+  double bypass_sigma_m = 0.0;
+  /// Throws InvalidArgument naming the parameter and value (window_len >= 1, thresholds > 0,
+  /// scale and bypass >= 0).
   void validate() const;
 };
 
@@ -55,6 +62,7 @@ struct WindowFilterParams {
 /// and frame i passes when both components of |diff_SCR - diff_SLAM| are within the
 /// thresholds. The SCR pose of every neighbour is queried (this filter is for dense input).
 /// A frame without neighbours passes. docs/strategies.md gives the pass rate on real data.
+/// With `bypass_sigma_m` > 0, frames whose estimate is that uncertain pass untested.
 class MotionConsistencyFilter final : public Filter {
  public:
   explicit MotionConsistencyFilter(const WindowFilterParams& params);

@@ -35,7 +35,7 @@ struct FusionConfig {
   UncertaintySelectorParams uncertainty;
   /// Section 3.1 filter, used by `dense` when enabled. window_len is the paper's l.
   bool motion_consistency_enabled = true;
-  WindowFilterParams motion_consistency{11, 1.0, 0.1};
+  WindowFilterParams motion_consistency{11, 1.0, 0.1, 0.0, 1.2};
   /// Section 3.3 filter, used by `interval` and `turning`.
   WindowFilterParams window_mean{3, 1.0, 0.1, 3.0};
   /// Burst rejection for `dense` (segment_filter.hpp).
