@@ -1,7 +1,7 @@
 // `lcl optimize`: pose-graph optimization of a g2o file.
 //
 //   1. read the graph (optionally repairing indefinite information matrices);
-//   2. anchor the first vertex with a tight prior at its initial pose (gauge);
+//   2. anchor the first vertex (smallest id) with a tight prior at its initial pose (gauge);
 //   3. initialize: the file's vertices (chained odometry) or chordal relaxation;
 //   4. solve with Gauss-Newton, Levenberg-Marquardt or Ceres, or (--incremental) replay the
 //      graph through the IncrementalSmoother one vertex at a time, as iSAM2 benchmarks do;
@@ -53,9 +53,12 @@ struct PoseGraphProblem {
   backend::FactorGraph edges;  // one BetweenFactor per g2o edge
   backend::FactorGraph graph;  // edges plus the anchor prior
   Key anchor;
+  FactorPtr anchor_prior;
 };
 
 struct OptimizeReport {
+  /// Batch: the solver's result. --incremental: the replay's values, with updates as
+  /// `iterations` and their summed time as `solve_time_s`.
   backend::OptimizationResult result;
   double input_error = 0.0;    // edges at the file's vertices
   double initial_error = 0.0;  // edges at the solver's starting point
@@ -81,9 +84,12 @@ PoseGraphProblem loadProblem(const OptimizeOptions& options) {
     problem.edges.add(factor);
     problem.graph.add(std::move(factor));
   }
-  problem.anchor = problem.g2o.vertex_order.front();
-  problem.graph.emplace<PriorFactor>(problem.anchor, problem.g2o.values.at<SE3>(problem.anchor),
-                                     NoiseModel::Isotropic(6, kAnchorSigma));
+  // The smallest id: the first vertex of every shared graph, and the first one a replay adds.
+  problem.anchor = problem.g2o.values.keys().front();
+  problem.anchor_prior =
+      std::make_shared<PriorFactor>(problem.anchor, problem.g2o.values.at<SE3>(problem.anchor),
+                                    NoiseModel::Isotropic(6, kAnchorSigma));
+  problem.graph.add(problem.anchor_prior);
   return problem;
 }
 
@@ -123,29 +129,22 @@ OptimizeReport optimize(const PoseGraphProblem& problem, const OptimizeOptions& 
   report.init_time_s = options.init == "odometry" ? 0.0 : secondsSince(init_start);
   report.initial_error = problem.edges.error(initial);
   if (options.incremental) {
-    // The replay adds vertices in key order, so its anchor is the smallest key (the first
-    // vertex in every shared graph).
-    const Key first = initial.keys().front();
-    const std::vector<FactorPtr> anchor = {std::make_shared<PriorFactor>(
-        first, initial.at<SE3>(first), NoiseModel::Isotropic(6, kAnchorSigma))};
     backend::ReplayResult replay =
-        backend::replayIncrementally(problem.edges.factors(), initial, anchor);
+        backend::replayIncrementally(problem.edges.factors(), initial, {problem.anchor_prior});
     report.result.values = std::move(replay.values);
     report.result.summary.iterations = static_cast<int>(replay.update_ms.size());
-    report.result.summary.termination = backend::Termination::kConverged;
     report.result.summary.message = "replayed one update per vertex";
     report.result.summary.solve_time_s = replay.total_time_s;
     report.update_ms = std::move(replay.update_ms);
   } else {
     report.result = solveBatch(problem, initial, options);
-  }
-  const backend::Summary& summary = report.result.summary;
-  if (summary.termination == backend::Termination::kFailed) {
-    throw Error(options.input + ": solver " + options.solver + " failed: " + summary.message);
+    const backend::Summary& summary = report.result.summary;
+    if (summary.termination == backend::Termination::kFailed) {
+      throw Error(options.input + ": solver " + options.solver + " failed: " + summary.message);
+    }
   }
   report.final_error = problem.edges.error(report.result.values);
-  report.anchor_error =
-      options.incremental ? 0.0 : problem.graph.error(report.result.values) - report.final_error;
+  report.anchor_error = problem.graph.error(report.result.values) - report.final_error;
   return report;
 }
 
@@ -209,7 +208,8 @@ void writeJson(const std::string& path, const PoseGraphProblem& problem,
       {"edges", std::to_string(problem.g2o.edges.size())},
       {"repaired_edges", std::to_string(problem.g2o.repaired_edges)},
       {"iterations", std::to_string(summary.iterations)},
-      {"termination", jsonString(backend::toString(summary.termination))},
+      {"termination",
+       jsonString(options.incremental ? "replayed" : backend::toString(summary.termination))},
       {"message", jsonString(summary.message)},
       {"input_error", jsonNumber(report.input_error)},
       {"initial_error", jsonNumber(report.initial_error)},

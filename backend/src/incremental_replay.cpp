@@ -8,7 +8,7 @@ namespace lcl::backend {
 
 ReplayResult replayIncrementally(const std::vector<FactorPtr>& factors, const Values& initial,
                                  const std::vector<FactorPtr>& anchor_factors,
-                                 const IncrementalSmootherParams& params) {
+                                 const IncrementalSmootherParams& params, int max_settle_updates) {
   const KeyVector keys = initial.keys();
   std::unordered_map<Key, std::size_t> rank;
   for (std::size_t r = 0; r < keys.size(); ++r) rank.emplace(keys[r], r);
@@ -62,6 +62,17 @@ ReplayResult replayIncrementally(const std::vector<FactorPtr>& factors, const Va
     const UpdateResult update = smoother.update(due[r], new_values);
     result.update_ms.push_back(update.time_s * 1e3);
     result.total_time_s += update.time_s;
+  }
+  for (; result.settle_updates < max_settle_updates && !result.settled; ++result.settle_updates) {
+    const Values before = smoother.estimate();
+    result.total_time_s += smoother.update({}, {}).time_s;
+    const Values after = smoother.estimate();
+    double change = 0.0;
+    for (Key key : keys) {
+      const VectorX step = localCoordinates(before.valueAt(key), after.valueAt(key));
+      change = std::max(change, step.cwiseAbs().maxCoeff());
+    }
+    result.settled = change < 1e-12;
   }
   result.values = smoother.estimate();
   result.final_error = smoother.error();

@@ -22,13 +22,17 @@ void OdometryNoiseParams::validate() const {
   requirePositive("odometry translation_sigma_m", translation_sigma_m);
 }
 
+RobustKernelPtr makeKernelOrGaussian(const std::string& name, double parameter) {
+  return name == "none" ? nullptr : makeRobustKernel(name, parameter);
+}
+
 void ScrPriorParams::validate() const {
   covariance.validate();
-  if (kernel != "none") makeRobustKernel(kernel, kernel_parameter);  // throws if invalid
+  makeKernelOrGaussian(kernel, kernel_parameter);  // throws if invalid
 }
 
 void LoopClosureParams::validate() const {
-  if (kernel != "none") makeRobustKernel(kernel, kernel_parameter);  // throws if invalid
+  makeKernelOrGaussian(kernel, kernel_parameter);  // throws if invalid
 }
 
 void RetractionParams::validate() const {

@@ -85,11 +85,8 @@ struct FusionPipeline::Impl final : FrameAccess {
         T_world_body_first(first),
         smoother((p.validate(), p.smoother)),
         covariance_model(ScrCovarianceModel::ScaledBase(p.scr.covariance)),
-        scr_kernel(p.scr.kernel == "none" ? nullptr
-                                          : makeRobustKernel(p.scr.kernel, p.scr.kernel_parameter)),
-        loop_kernel(p.loops.kernel == "none"
-                        ? nullptr
-                        : makeRobustKernel(p.loops.kernel, p.loops.kernel_parameter)),
+        scr_kernel(makeKernelOrGaussian(p.scr.kernel, p.scr.kernel_parameter)),
+        loop_kernel(makeKernelOrGaussian(p.loops.kernel, p.loops.kernel_parameter)),
         odometry_noise(poseNoise(p.odometry.rotation_sigma_rad, p.odometry.translation_sigma_m)) {
     if (!scr_source) throw InvalidArgument("FusionPipeline: scr_source is empty");
     if (params.anchor_mode == AnchorMode::kGroundTruthFirst && !T_world_body_first) {

@@ -92,7 +92,7 @@ TEST(FuseCommand, WritesEveryOutputOnTheDemoCase) {
 
 TEST(FuseCommand, AcceptsQuaternionsRoundedToFourDecimals) {
   const TempDir dir;
-  // PIN-SLAM writes 4 decimals: |q| = 1.0000135 here.
+  // PIN-SLAM writes 4 decimals: |q| = 1.000023 here.
   const std::string slam =
       dir.write("slam.tum", withLine(straightTum(), 3, "0.2 2 0 0 0.0012 -0.0043 0.0051 1.0000"));
   const FuseRun r = fuse(dir, slam, dir.write("scr.tum", straightTum()));

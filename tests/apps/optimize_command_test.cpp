@@ -171,6 +171,7 @@ TEST(OptimizeCommand, IncrementalReplayReachesTheBatchOptimum) {
   const testing::FlatJson replay = run({"--incremental"}, "replay.json");
   ASSERT_FALSE(replay.empty());
   EXPECT_EQ(replay.at("solver"), "incremental");
+  EXPECT_EQ(replay.at("termination"), "replayed");
   EXPECT_EQ(replay.at("iterations"), "5");  // one update per vertex
   for (const char* field : {"total_time_s", "update_ms_p50", "update_ms_p99", "update_ms_max"}) {
     ASSERT_EQ(replay.count(field), 1u) << field;

@@ -141,6 +141,8 @@ struct ReplayResult {
   double total_time_s = 0;        ///< sum of update times (s)
   std::vector<double> update_ms;  ///< time of each update (ms)
   double final_error = 0;         ///< objective at `values`
+  int settle_updates = 0;         ///< updates without new factors after the last vertex
+  bool settled = false;           ///< the estimate stopped moving within `max_settle_updates`
 };
 
 /// Replays a pose graph the way iSAM2 benchmarks do: vertices in increasing key order, one
@@ -148,9 +150,12 @@ struct ReplayResult {
 /// (e.g. a prior on the first vertex) go in with the first vertex they can. A new vertex starts
 /// at `estimate(ref) * initial(ref)^-1 * initial(new)` for its newest already-known neighbour
 /// `ref` (the chained odometry when `initial` is chained odometry), or at `initial(new)` when it
-/// has none or is not SE3. Throws what update() throws.
+/// has none or is not SE3. After the last vertex, up to `max_settle_updates` updates without new
+/// factors follow, until no variable moves by more than 1e-12 in any tangent component (the
+/// iSAM2 benchmarks use none: the default 0). Throws what update() throws.
 ReplayResult replayIncrementally(const std::vector<FactorPtr>& factors, const Values& initial,
                                  const std::vector<FactorPtr>& anchor_factors,
-                                 const IncrementalSmootherParams& params = {});
+                                 const IncrementalSmootherParams& params = {},
+                                 int max_settle_updates = 0);
 
 }  // namespace lcl::backend

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "lcl/backend/incremental_smoother.hpp"
+#include "lcl/core/robust_kernel.hpp"
 #include "lcl/frontends/anchor.hpp"
 #include "lcl/frontends/strategies/strategy.hpp"
 
@@ -33,6 +34,10 @@ struct OdometryNoiseParams {
   double translation_sigma_m = 0.02;
   void validate() const;
 };
+
+/// `makeRobustKernel(name, parameter)`, or nullptr (a Gaussian factor) for "none"; throws
+/// InvalidArgument for an unknown name or a parameter that is not > 0.
+RobustKernelPtr makeKernelOrGaussian(const std::string& name, double parameter);
 
 /// How SCR priors are weighted.
 struct ScrPriorParams {
