@@ -1,8 +1,8 @@
 // Block Cholesky maintenance of IncrementalSmoother: accumulation of H, recomputation of the
 // columns of L along elimination-tree paths (left-looking), forward and partial back
 // substitution. Derivation in docs/math/incremental_smoother.md.
-#include <Eigen/Cholesky>
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <string>
 
@@ -58,6 +58,38 @@ void IncrementalSmoother::State::addSeed(int j) {
   seeds.push_back(j);
 }
 
+namespace {
+
+/// accumulateFactor for the common case of 6-dimensional residuals on 6-dimensional
+/// variables, with fixed-size products (the dynamic-size ones pay Eigen's GEMM packing).
+/// Returns false, having changed nothing, for any other shape.
+bool accumulateSixBySix(IncrementalSmoother::State& s, const int* pos, std::uint32_t count,
+                        double sign) {
+  using Jacobian6 = Eigen::Map<const Matrix6>;
+  const LinearizedFactor& lin = s.linearized;
+  if (lin.residual.size() != 6) return false;
+  for (std::uint32_t a = 0; a < count; ++a) {
+    if (lin.jacobians[a].rows() != 6 || lin.jacobians[a].cols() != 6) return false;
+  }
+  const Eigen::Map<const Vector6> r(lin.residual.data());
+  for (std::uint32_t a = 0; a < count; ++a) {
+    const Jacobian6 Ja(lin.jacobians[a].data());
+    VarNode& na = s.mutableNode(pos[a]);
+    s.addSeed(pos[a]);
+    na.b.noalias() -= sign * (Ja.transpose() * r);
+    na.H_diag.noalias() += sign * (Ja.transpose() * Ja);
+    for (std::uint32_t c = 0; c < count; ++c) {
+      if (pos[c] >= pos[a]) continue;  // store H(a, c) for a > c in column c
+      const Jacobian6 Jc(lin.jacobians[c].data());
+      offDiagonalBlock(s.mutableNode(pos[c]), pos[a], s.num_H_blocks).noalias() +=
+          sign * (Ja.transpose() * Jc);
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
 void IncrementalSmoother::State::accumulateFactor(FactorId id, double sign) {
   const FactorSlot& slot = factors[id];
   slot.factor->linearize(theta, linearized);
@@ -67,6 +99,7 @@ void IncrementalSmoother::State::accumulateFactor(FactorId id, double sign) {
                          " has a non-finite residual or Jacobian at the linearization point");
   }
   const int* pos = factor_positions.data() + slot.begin;
+  if (accumulateSixBySix(*this, pos, slot.count, sign)) return;
   for (std::uint32_t a = 0; a < slot.count; ++a) {
     const MatrixX& Ja = linearized.jacobians[a];
     VarNode& na = mutableNode(pos[a]);
@@ -90,6 +123,40 @@ void IncrementalSmoother::State::throwIndeterminant(int j) const {
 }
 
 namespace {
+
+/// L with L L^T = D (lower triangular, upper part zero); false if a pivot is not positive.
+/// Scalar loops: Eigen's LLT works on runtime-sized sub-blocks even for a fixed 6x6.
+bool choleskyLower(const Matrix6& D, Matrix6& L) {
+  L.setZero();
+  for (int j = 0; j < 6; ++j) {
+    double pivot = D(j, j);
+    for (int k = 0; k < j; ++k) pivot -= L(j, k) * L(j, k);
+    if (!(pivot > 0.0)) return false;
+    L(j, j) = std::sqrt(pivot);
+    const double inverse = 1.0 / L(j, j);
+    for (int i = j + 1; i < 6; ++i) {
+      double sum = D(i, j);
+      for (int k = 0; k < j; ++k) sum -= L(i, k) * L(j, k);
+      L(i, j) = sum * inverse;
+    }
+  }
+  return true;
+}
+
+/// Inverse of a lower-triangular 6x6 block by forward substitution (Eigen's triangular solve
+/// with a matrix right-hand side takes its general blocked path even at fixed size).
+Matrix6 lowerTriangularInverse(const Matrix6& L) {
+  Matrix6 X = Matrix6::Zero();
+  for (int j = 0; j < 6; ++j) {
+    X(j, j) = 1.0 / L(j, j);
+    for (int i = j + 1; i < 6; ++i) {
+      double sum = 0.0;
+      for (int k = j; k < i; ++k) sum += L(i, k) * X(k, j);
+      X(i, j) = -sum / L(i, i);
+    }
+  }
+  return X;
+}
 
 /// Recomputes column j of L and y_j (left-looking). Appends j to the row structure of every
 /// row that is new in the column. Throws IndeterminantSystem if the pivot block is singular.
@@ -120,9 +187,8 @@ void recomputeColumn(IncrementalSmoother::State& s, int j) {
       slot(nk.L_rows[q]).noalias() -= nk.L_blocks[q] * L_jk.transpose();
     }
   }
-  const Eigen::LLT<Matrix6> llt(D);
-  const Matrix6 L_jj = llt.matrixL();
-  bool positive = llt.info() == Eigen::Success;
+  Matrix6 L_jj;
+  bool positive = choleskyLower(D, L_jj);
   for (int e = 0; e < 6; ++e) {
     positive = positive && L_jj(e, e) * L_jj(e, e) > 1e-12 * nj.H_diag(e, e);
   }
@@ -131,7 +197,7 @@ void recomputeColumn(IncrementalSmoother::State& s, int j) {
     s.throwIndeterminant(j);
   }
   nj.L_diag = L_jj;
-  nj.L_diag_inv = L_jj.triangularView<Eigen::Lower>().solve(Matrix6::Identity());
+  nj.L_diag_inv = lowerTriangularInverse(L_jj);
   nj.y.noalias() = nj.L_diag_inv * r;
 
   // The old rows took the first slots, so a row is new iff its slot is past them.

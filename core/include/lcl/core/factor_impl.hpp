@@ -16,7 +16,8 @@ template <int D, int N>
 void writeWhitened(const Eigen::Matrix<double, D, D>& sqrt_info,
                    const Eigen::Matrix<double, D, N>& J, double scale, MatrixX& out) {
   out.resize(D, N);
-  out.noalias() = scale * (sqrt_info * J);
+  // Through a fixed-size view: assigning to the dynamic matrix takes a slower generic path.
+  Eigen::Map<Eigen::Matrix<double, D, N>>(out.data()).noalias() = scale * (sqrt_info * J);
 }
 
 }  // namespace detail
