@@ -81,6 +81,20 @@ TEST(StrategyConfig, NamesTheKeyTheValueAndTheLine) {
   EXPECT_NE(negative.find("-1"), std::string::npos) << negative;
 }
 
+TEST(StrategyConfig, RejectsAKeyGivenTwice) {
+  // yaml-cpp keeps the first of two equal keys; the user meant one of them.
+  const std::string section = errorOf(
+      "odometry:\n  rotation_sigma_rad: 0.002\nodometry:\n"
+      "  rotation_sigma_rad: 0.5\n");
+  EXPECT_NE(section.find("test.yaml:3: key 'odometry' given twice (first on line 1)"),
+            std::string::npos)
+      << section;
+  const std::string key = errorOf("gate:\n  enabled: true\n  quantile: 0.99\n  enabled: false\n");
+  EXPECT_NE(key.find("test.yaml:4: key 'gate.enabled' given twice (first on line 2)"),
+            std::string::npos)
+      << key;
+}
+
 TEST(StrategyConfig, RejectsMalformedYamlWithItsLine) {
   const std::string error = errorOf("strategy: dense\nturning: [1, 2\n");
   EXPECT_NE(error.find("test.yaml:"), std::string::npos) << error;

@@ -52,11 +52,20 @@ class SectionReader {
     }
   }
 
-  /// Throws for a key of this section that no read() asked for (a typo).
+  /// Throws for a key of this section that no read() asked for (a typo), and for a key given
+  /// twice (YAML parsers keep one of the two silently).
   void rejectUnknownKeys(const std::vector<std::string>& subsections = {}) {
     if (!node_) return;
+    std::vector<std::pair<std::string, YAML::Mark>> seen;
     for (const auto& entry : node_) {
       const std::string key = entry.first.as<std::string>();
+      const auto first =
+          std::find_if(seen.begin(), seen.end(), [&key](const auto& s) { return s.first == key; });
+      if (first != seen.end()) {
+        fail(entry.first, "key '" + qualified(key.c_str()) + "' given twice (first on line " +
+                              std::to_string(first->second.line + 1) + ")");
+      }
+      seen.emplace_back(key, entry.first.Mark());
       const bool known =
           std::find(known_.begin(), known_.end(), key) != known_.end() ||
           std::find(subsections.begin(), subsections.end(), key) != subsections.end();
