@@ -8,5 +8,6 @@ motion_consistency:
 scr_prior:
   base_sigma_rotation_rad: 0.2   # rotations err by about 10 deg, correlated over tens of metres
 odometry:          # the odometry of the cross-domain cases: SiMpLE on MulRan, not PIN-SLAM
-  rotation_sigma_rad: 0.0015     # SiMpLE's per-frame rms on DCC_01 against the ground truth:
-  translation_sigma_m: 0.05      # 0.0014 rad per axis; 0.049 / 0.021 / 0.031 m (forward largest)
+  rotation_sigma_rad: 0.0015     # SiMpLE's per-frame rms on DCC_01: 0.0014 rad per axis
+  translation_sigma_m: 0.07      # rms 0.049 / 0.021 / 0.031 m; 0.07 chosen on seeds 1-10
+  bias_window_frames: 200        # remove its constant translation bias (odometry_bias.hpp)

@@ -5,6 +5,9 @@ strategy: dense            # dense | interval | turning | uncertainty | none
 odometry:                  # BetweenFactor noise per frame, [omega; v] tangent
   rotation_sigma_rad: 0.002
   translation_sigma_m: 0.02
+  bias_window_frames: 0          # beyond the paper, 0 = off: estimate and remove a constant
+  bias_min_prior_fraction: 0.3   # translation bias of the odometry (odometry_bias.hpp)
+  bias_smoothing: 0.2
 
 scr_prior:                 # scaled-base covariance s * Σ0 (docs/math/scr_covariance.md)
   base_sigma_rotation_rad: 0.05236   # 3 deg

@@ -5,6 +5,7 @@ lcl_add_module(frontends
     src/anchor.cpp
     src/fusion_params.cpp
     src/fusion_pipeline.cpp
+    src/odometry_bias.cpp
     src/strategies/filters.cpp
     src/strategies/segment_filter.cpp
     src/strategies/selectors.cpp

@@ -163,6 +163,11 @@ void runFuse(const FuseOptions& o) {
       .add("scr_priors_retracted", s.scr_priors_retracted)
       .add("scr_priors_final", s.prior_frames.size())
       .add("loop_closures", s.loop_closures);
+  if (config.fusion.odometry_bias.window_frames > 0) {
+    const Vector3& b = s.odometry_bias;
+    json.add("odometry_bias_m_per_frame", std::vector<double>{b.x(), b.y(), b.z()})
+        .add("odometry_bias_windows", s.odometry_bias_windows);
+  }
   eval::JsonObject rejections;
   for (const auto& [name, count] : s.rejections) rejections.add(name, count);
   json.add("rejections", rejections);

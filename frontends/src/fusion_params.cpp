@@ -47,6 +47,7 @@ void RetractionParams::validate() const {
 
 void FusionParams::validate() const {
   odometry.validate();
+  odometry_bias.validate();
   scr.validate();
   anchor.validate();
   requirePositive("first_pose_sigma_rad", first_pose_sigma_rad);

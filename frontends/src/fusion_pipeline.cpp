@@ -55,6 +55,7 @@ struct FusionPipeline::Impl final : FrameAccess {
   RobustKernelPtr scr_kernel;
   RobustKernelPtr loop_kernel;
   NoiseModel odometry_noise;
+  OdometryBiasEstimator odometry_bias;
   Matrix6 fixed_scr_covariance;
 
   struct ScrSlot {
@@ -87,7 +88,8 @@ struct FusionPipeline::Impl final : FrameAccess {
         covariance_model(ScrCovarianceModel::ScaledBase(p.scr.covariance)),
         scr_kernel(makeKernelOrGaussian(p.scr.kernel, p.scr.kernel_parameter)),
         loop_kernel(makeKernelOrGaussian(p.loops.kernel, p.loops.kernel_parameter)),
-        odometry_noise(poseNoise(p.odometry.rotation_sigma_rad, p.odometry.translation_sigma_m)) {
+        odometry_noise(poseNoise(p.odometry.rotation_sigma_rad, p.odometry.translation_sigma_m)),
+        odometry_bias(p.odometry_bias) {
     if (!scr_source) throw InvalidArgument("FusionPipeline: scr_source is empty");
     if (params.anchor_mode == AnchorMode::kGroundTruthFirst && !T_world_body_first) {
       throw InvalidArgument("FusionPipeline: anchor mode gt-first needs the first GT pose");
@@ -261,7 +263,7 @@ struct FusionPipeline::Impl final : FrameAccess {
             poseNoise(params.anchor.rotation_tol_rad, params.anchor.translation_tol_m)));
       }
     } else {
-      const SE3 T_prev_curr = slam[i - 1].between(slam[i]);
+      const SE3 T_prev_curr = odometry_bias.corrected(slam[i - 1].between(slam[i]));
       values.insert(X(i), chained ? estimate(i - 1) * T_prev_curr : summary.T_world_odom * slam[i]);
       factors.push_back(
           std::make_shared<BetweenFactor>(X(i - 1), X(i), T_prev_curr, odometry_noise));
@@ -273,6 +275,7 @@ struct FusionPipeline::Impl final : FrameAccess {
   /// The strategy's step and the re-checks once frame i is in the smoother.
   void afterUpdate(std::size_t i, double retract_threshold) {
     processed = i + 1;
+    odometry_bias.observe(*this, has_prior);
     if (auto decision = strategy.step(*this)) handle(*decision);
     if (params.retraction.enabled) recheckPriors(retract_threshold);
     if ((i + 1) % static_cast<std::size_t>(params.log_every_frames) == 0) {
@@ -365,6 +368,8 @@ FusionResult FusionPipeline::finish() {
     result.T_world_body.push_back(estimate.at<SE3>(X(i)));
   }
   result.summary = s.summary;
+  result.summary.odometry_bias = s.odometry_bias.bias();
+  result.summary.odometry_bias_windows = s.odometry_bias.windowsUsed();
   result.summary.frames = s.processed;
   for (std::size_t i = 0; i < s.processed; ++i) {
     if (s.has_prior[i]) result.summary.prior_frames.push_back(i);

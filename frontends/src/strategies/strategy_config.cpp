@@ -172,8 +172,14 @@ FusionConfig parseFusionConfig(const std::string& yaml_text, const std::string& 
   SectionReader odometry(source, root, "odometry");
   odometry.read("rotation_sigma_rad", f.odometry.rotation_sigma_rad);
   odometry.read("translation_sigma_m", f.odometry.translation_sigma_m);
+  odometry.read("bias_window_frames", f.odometry_bias.window_frames);
+  odometry.read("bias_min_prior_fraction", f.odometry_bias.min_prior_fraction);
+  odometry.read("bias_smoothing", f.odometry_bias.smoothing);
   odometry.rejectUnknownKeys();
-  odometry.validate([&] { f.odometry.validate(); });
+  odometry.validate([&] {
+    f.odometry.validate();
+    f.odometry_bias.validate();
+  });
 
   SectionReader scr(source, root, "scr_prior");
   ScaledCovarianceParams& cov = f.scr.covariance;

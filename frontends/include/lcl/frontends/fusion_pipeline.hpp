@@ -24,6 +24,7 @@
 #include "lcl/backend/incremental_smoother.hpp"
 #include "lcl/core/robust_kernel.hpp"
 #include "lcl/frontends/anchor.hpp"
+#include "lcl/frontends/odometry_bias.hpp"
 #include "lcl/frontends/strategies/strategy.hpp"
 
 namespace lcl::frontends {
@@ -77,6 +78,7 @@ struct RetractionParams {
 
 struct FusionParams {
   OdometryNoiseParams odometry;
+  OdometryBiasParams odometry_bias;
   ScrPriorParams scr;
   AnchorMode anchor_mode = AnchorMode::kEstimate;
   AnchorParams anchor;
@@ -109,6 +111,10 @@ struct FusionSummary {
   std::vector<std::size_t> prior_frames;
   /// T_world_odom used (estimated or from the ground truth).
   SE3 T_world_odom;
+  /// Odometry translation bias removed at the end (m per frame; zero unless estimated) and the
+  /// number of windows it was measured on (odometry_bias.hpp).
+  Vector3 odometry_bias = Vector3::Zero();
+  std::size_t odometry_bias_windows = 0;
   /// Wall time spent in addFrame / finish for each frame (ms), in frame order.
   std::vector<double> frame_ms;
   double total_s = 0.0;
