@@ -77,5 +77,5 @@ loops:                     # --loops: LoopClosureFactor weighting (fusion_pipeli
 
 smoother:
   relinearize_threshold: 0.1
-  relinearize_skip: 1
+  relinearize_skip: 10     # relinearize every 10th update (GTSAM's default); 1: every update
   wildfire_threshold: 0.001

@@ -87,7 +87,13 @@ struct FusionParams {
   double first_pose_sigma_m = 1e-3;
   RetractionParams retraction;
   LoopClosureParams loops;
-  backend::IncrementalSmootherParams smoother;
+  /// The smoother's defaults except relinearize_skip 10 (GTSAM's iSAM2 default): on the dense
+  /// cases the same ATE to 5 mm with 38 % fewer instructions (docs/fusion.md).
+  backend::IncrementalSmootherParams smoother = [] {
+    backend::IncrementalSmootherParams p;
+    p.relinearize_skip = 10;
+    return p;
+  }();
   /// Frames between two progress messages to the logger.
   int log_every_frames = 1000;
   /// Throws InvalidArgument naming the first bad parameter and its value.
