@@ -45,6 +45,7 @@ struct OptimizeOptions {
   bool repair_information = false;
   bool incremental = false;  // replay through the IncrementalSmoother instead of a batch solve
   int max_iterations = 0;    // 0 = the solver's default
+  int relinearize_skip = 1;  // --incremental: IncrementalSmootherParams::relinearize_skip
 };
 
 /// The graph as read, and the factor graphs built from it.
@@ -67,6 +68,12 @@ struct OptimizeReport {
   double init_time_s = 0.0;
   std::vector<double> update_ms;  // --incremental: time of each update
 };
+
+backend::IncrementalSmootherParams smootherParams(const OptimizeOptions& options) {
+  backend::IncrementalSmootherParams params;
+  params.relinearize_skip = options.relinearize_skip;
+  return params;
+}
 
 double secondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -129,8 +136,8 @@ OptimizeReport optimize(const PoseGraphProblem& problem, const OptimizeOptions& 
   report.init_time_s = options.init == "odometry" ? 0.0 : secondsSince(init_start);
   report.initial_error = problem.edges.error(initial);
   if (options.incremental) {
-    backend::ReplayResult replay =
-        backend::replayIncrementally(problem.edges.factors(), initial, {problem.anchor_prior});
+    backend::ReplayResult replay = backend::replayIncrementally(
+        problem.edges.factors(), initial, {problem.anchor_prior}, smootherParams(options));
     report.result.values = std::move(replay.values);
     report.result.summary.iterations = static_cast<int>(replay.update_ms.size());
     report.result.summary.message = "replayed one update per vertex";
@@ -220,7 +227,8 @@ void writeJson(const std::string& path, const PoseGraphProblem& problem,
   };
   if (options.incremental) {
     fields.insert(fields.end(),
-                  {{"total_time_s", jsonNumber(summary.solve_time_s)},
+                  {{"relinearize_skip", std::to_string(options.relinearize_skip)},
+                   {"total_time_s", jsonNumber(summary.solve_time_s)},
                    {"update_ms_p50", jsonNumber(eval::percentile(report.update_ms, 0.5))},
                    {"update_ms_p99", jsonNumber(eval::percentile(report.update_ms, 0.99))},
                    {"update_ms_max", jsonNumber(eval::percentile(report.update_ms, 1.0))}});
@@ -269,6 +277,14 @@ void addOptimizeCommand(CLI::App& app) {
                                     ->add_option("--max-iterations", options->max_iterations,
                                                  "iteration budget (default: the solver's)")
                                     ->check(CLI::PositiveNumber);
+  CLI::Option* relinearize_skip =
+      command
+          ->add_option("--relinearize-skip", options->relinearize_skip,
+                       "--incremental: check relinearization every k-th update (iSAM2's "
+                       "relinearizeSkip)")
+          ->check(CLI::PositiveNumber)
+          ->capture_default_str();
+  relinearize_skip->needs(incremental);
   incremental->excludes(solver)->excludes(max_iterations);
   command->callback([options] { runOptimize(*options); });
 }

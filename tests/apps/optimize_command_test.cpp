@@ -184,6 +184,17 @@ TEST(OptimizeCommand, IncrementalReplayReachesTheBatchOptimum) {
   const double batch_error = std::stod(batch.at("final_error"));
   EXPECT_NEAR(std::stod(replay.at("final_error")), batch_error, 0.02 * batch_error);
   EXPECT_EQ(io::readG2o(dir.file("replay.json.g2o")).values.size(), 5u);
+  EXPECT_EQ(replay.at("relinearize_skip"), "1");
+
+  // Relinearizing less often leaves the last updates' variables where they were linearized:
+  // 2.6 % above the optimum on this graph (the shared graphs: docs/benchmarks.md).
+  const testing::FlatJson skip = run({"--incremental", "--relinearize-skip", "2"}, "skip.json");
+  ASSERT_FALSE(skip.empty());
+  EXPECT_EQ(skip.at("relinearize_skip"), "2");
+  EXPECT_NEAR(std::stod(skip.at("final_error")), batch_error, 0.05 * batch_error);
+  const testing::CliRun batch_with_skip =
+      runLcl(dir, {"optimize", "--input", kPose3Example, "--relinearize-skip", "10"});
+  EXPECT_NE(batch_with_skip.exit_code, 0) << "--relinearize-skip needs --incremental";
 }
 
 }  // namespace
