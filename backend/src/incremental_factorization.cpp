@@ -6,6 +6,7 @@
 #include <functional>
 #include <string>
 
+#include "block_kernels.hpp"
 #include "incremental_state.hpp"
 #include "lcl/core/exceptions.hpp"
 
@@ -184,7 +185,7 @@ void recomputeColumn(IncrementalSmoother::State& s, int j) {
     D.noalias() -= L_jk * L_jk.transpose();
     r.noalias() -= L_jk * nk.y;
     for (std::size_t q = p + 1; q < nk.L_rows.size(); ++q) {
-      slot(nk.L_rows[q]).noalias() -= nk.L_blocks[q] * L_jk.transpose();
+      kernels::subtractProductTransposed(nk.L_blocks[q], L_jk, slot(nk.L_rows[q]));
     }
   }
   Matrix6 L_jj;

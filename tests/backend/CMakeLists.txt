@@ -12,6 +12,7 @@ lcl_add_test(lcl_backend_tests
   LIBS ${LCL_BACKEND_TEST_LIBS})
 lcl_add_test(lcl_incremental_tests
   SOURCES
+    block_kernels_test.cpp
     incremental_errors_test.cpp
     incremental_smoother_test.cpp
   LIBS lcl::backend lcl::factors)
