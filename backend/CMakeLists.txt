@@ -31,6 +31,7 @@ set(LCL_BACKEND_INCREMENTAL_SOURCES
   src/incremental_factorization.cpp
   src/incremental_ordering.cpp
   src/incremental_queries.cpp
+  src/incremental_rank_update.cpp
   src/incremental_replay.cpp
   src/incremental_smoother.cpp)
 

@@ -9,6 +9,20 @@
 
 namespace lcl::backend::kernels {
 
+void rotatePairGeneric(const Matrix6* A, const Matrix6* B, const Matrix12& Q, Matrix6& A_out,
+                       Matrix6& B_out) {
+  Eigen::Matrix<double, 6, 12> X = Eigen::Matrix<double, 6, 12>::Zero();
+  if (A) X.noalias() += *A * Q.topRows<6>();
+  if (B) X.noalias() += *B * Q.bottomRows<6>();
+  A_out = X.leftCols<6>();
+  B_out = X.rightCols<6>();
+}
+
+void subtractTransposedGatherGeneric(const Matrix6* blocks, const int* rows, std::size_t count,
+                                     const Vector6* x, Vector6& r) {
+  for (std::size_t q = 0; q < count; ++q) r.noalias() -= blocks[q].transpose() * x[rows[q]];
+}
+
 #ifdef LCL_BLOCK_KERNELS_AVX2
 
 bool hasAvx2Fma() { return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"); }
@@ -31,7 +45,78 @@ __attribute__((target("avx2,fma"))) void subtractAvx2(const double* A, const dou
   }
 }
 
+// Output column c of [A B] Q: rows 0-3 and 4-5 as in subtractAvx2.
+template <bool kHasA, bool kHasB>
+__attribute__((target("avx2,fma"))) void rotateAvx2(const double* A, const double* B,
+                                                    const double* Q, double* A_out, double* B_out) {
+  for (int c = 0; c < 12; ++c) {
+    __m256d top = _mm256_setzero_pd();
+    __m128d bottom = _mm_setzero_pd();
+    const double* q = Q + 12 * c;
+    for (int m = 0; m < 6; ++m) {
+      if (kHasA) {
+        top = _mm256_fmadd_pd(_mm256_loadu_pd(A + 6 * m), _mm256_set1_pd(q[m]), top);
+        bottom = _mm_fmadd_pd(_mm_loadu_pd(A + 6 * m + 4), _mm_set1_pd(q[m]), bottom);
+      }
+      if (kHasB) {
+        top = _mm256_fmadd_pd(_mm256_loadu_pd(B + 6 * m), _mm256_set1_pd(q[6 + m]), top);
+        bottom = _mm_fmadd_pd(_mm_loadu_pd(B + 6 * m + 4), _mm_set1_pd(q[6 + m]), bottom);
+      }
+    }
+    double* out = c < 6 ? A_out + 6 * c : B_out + 6 * (c - 6);
+    _mm256_storeu_pd(out, top);
+    _mm_storeu_pd(out + 4, bottom);
+  }
+}
+
+// r_c -= sum_q dot(column c of block q, x_q): elementwise products summed per column, one
+// horizontal sum per column at the end.
+__attribute__((target("avx2,fma"))) void gatherAvx2(const Matrix6* blocks, const int* rows,
+                                                    std::size_t count, const Vector6* x,
+                                                    double* r) {
+  __m256d top[6];
+  __m128d bottom[6];
+  for (int c = 0; c < 6; ++c) {
+    top[c] = _mm256_setzero_pd();
+    bottom[c] = _mm_setzero_pd();
+  }
+  for (std::size_t q = 0; q < count; ++q) {
+    const double* L = blocks[q].data();
+    const double* xq = x[rows[q]].data();
+    const __m256d x_top = _mm256_loadu_pd(xq);
+    const __m128d x_bottom = _mm_loadu_pd(xq + 4);
+    for (int c = 0; c < 6; ++c) {
+      top[c] = _mm256_fmadd_pd(_mm256_loadu_pd(L + 6 * c), x_top, top[c]);
+      bottom[c] = _mm_fmadd_pd(_mm_loadu_pd(L + 6 * c + 4), x_bottom, bottom[c]);
+    }
+  }
+  for (int c = 0; c < 6; ++c) {
+    const __m128d half = _mm_add_pd(
+        _mm_add_pd(_mm256_castpd256_pd128(top[c]), _mm256_extractf128_pd(top[c], 1)), bottom[c]);
+    r[c] -= _mm_cvtsd_f64(_mm_add_sd(half, _mm_unpackhi_pd(half, half)));
+  }
+}
+
 }  // namespace
+
+void rotatePairAvx2(const Matrix6* A, const Matrix6* B, const Matrix12& Q, Matrix6& A_out,
+                    Matrix6& B_out) {
+  if (A && B) {
+    rotateAvx2<true, true>(A->data(), B->data(), Q.data(), A_out.data(), B_out.data());
+  } else if (A) {
+    rotateAvx2<true, false>(A->data(), nullptr, Q.data(), A_out.data(), B_out.data());
+  } else if (B) {
+    rotateAvx2<false, true>(nullptr, B->data(), Q.data(), A_out.data(), B_out.data());
+  } else {
+    A_out.setZero();
+    B_out.setZero();
+  }
+}
+
+void subtractTransposedGatherAvx2(const Matrix6* blocks, const int* rows, std::size_t count,
+                                  const Vector6* x, Vector6& r) {
+  gatherAvx2(blocks, rows, count, x, r.data());
+}
 
 void subtractProductTransposedAvx2(const Matrix6& A, const Matrix6& B, Matrix6& C) {
   subtractAvx2(A.data(), B.data(), C.data());
@@ -43,6 +128,16 @@ bool hasAvx2Fma() { return false; }
 
 void subtractProductTransposedAvx2(const Matrix6& /*A*/, const Matrix6& /*B*/, Matrix6& /*C*/) {
   throw Error("subtractProductTransposedAvx2: not built for this processor");
+}
+
+void rotatePairAvx2(const Matrix6* /*A*/, const Matrix6* /*B*/, const Matrix12& /*Q*/,
+                    Matrix6& /*A_out*/, Matrix6& /*B_out*/) {
+  throw Error("rotatePairAvx2: not built for this processor");
+}
+
+void subtractTransposedGatherAvx2(const Matrix6* /*blocks*/, const int* /*rows*/,
+                                  std::size_t /*count*/, const Vector6* /*x*/, Vector6& /*r*/) {
+  throw Error("subtractTransposedGatherAvx2: not built for this processor");
 }
 
 #endif

@@ -45,10 +45,34 @@ VarNode& IncrementalSmoother::State::mutableNode(int j) {
   return nodes[j];
 }
 
+void IncrementalSmoother::State::installColumn(int j, const Matrix6& L_diag,
+                                               const Matrix6& L_diag_inv, const Vector6& y,
+                                               std::vector<int>& rows,
+                                               std::vector<Matrix6>& blocks) {
+  VarNode& nj = nodes[j];
+  if (journaling && static_cast<std::size_t>(j) < journal.num_nodes && column_stamp[j] != stamp) {
+    column_stamp[j] = stamp;
+    if (journal.columns.size() <= journal.num_columns) journal.columns.emplace_back();
+    SavedColumn& saved = journal.columns[journal.num_columns++];
+    saved.position = j;
+    saved.L_diag = nj.L_diag;
+    saved.L_diag_inv = nj.L_diag_inv;
+    saved.y = nj.y;
+    std::swap(saved.L_rows, nj.L_rows);
+    std::swap(saved.L_blocks, nj.L_blocks);
+  }
+  nj.L_diag = L_diag;
+  nj.L_diag_inv = L_diag_inv;
+  nj.y = y;
+  std::swap(nj.L_rows, rows);
+  std::swap(nj.L_blocks, blocks);
+}
+
 void IncrementalSmoother::State::resizeWorkspaces() {
   const std::size_t n = nodes.size();
   if (slot_of_row.size() < n) slot_of_row.resize(n, -1);
   journal_stamp.resize(n, 0);
+  column_stamp.resize(n, 0);
   seed_stamp.resize(n, 0);
   solve_stamp.resize(n, 0);
 }
@@ -125,44 +149,10 @@ void IncrementalSmoother::State::throwIndeterminant(int j) const {
 
 namespace {
 
-/// L with L L^T = D (lower triangular, upper part zero); false if a pivot is not positive.
-/// Scalar loops: Eigen's LLT works on runtime-sized sub-blocks even for a fixed 6x6.
-bool choleskyLower(const Matrix6& D, Matrix6& L) {
-  L.setZero();
-  for (int j = 0; j < 6; ++j) {
-    double pivot = D(j, j);
-    for (int k = 0; k < j; ++k) pivot -= L(j, k) * L(j, k);
-    if (!(pivot > 0.0)) return false;
-    L(j, j) = std::sqrt(pivot);
-    const double inverse = 1.0 / L(j, j);
-    for (int i = j + 1; i < 6; ++i) {
-      double sum = D(i, j);
-      for (int k = 0; k < j; ++k) sum -= L(i, k) * L(j, k);
-      L(i, j) = sum * inverse;
-    }
-  }
-  return true;
-}
-
-/// Inverse of a lower-triangular 6x6 block by forward substitution (Eigen's triangular solve
-/// with a matrix right-hand side takes its general blocked path even at fixed size).
-Matrix6 lowerTriangularInverse(const Matrix6& L) {
-  Matrix6 X = Matrix6::Zero();
-  for (int j = 0; j < 6; ++j) {
-    X(j, j) = 1.0 / L(j, j);
-    for (int i = j + 1; i < 6; ++i) {
-      double sum = 0.0;
-      for (int k = j; k < i; ++k) sum += L(i, k) * X(k, j);
-      X(i, j) = -sum / L(i, i);
-    }
-  }
-  return X;
-}
-
 /// Recomputes column j of L and y_j (left-looking). Appends j to the row structure of every
 /// row that is new in the column. Throws IndeterminantSystem if the pivot block is singular.
 void recomputeColumn(IncrementalSmoother::State& s, int j) {
-  VarNode& nj = s.mutableNode(j);
+  const VarNode& nj = s.nodes[j];
   s.acc_rows.clear();
   auto slot = [&s](int i) -> Matrix6& {
     if (s.slot_of_row[i] < 0) {
@@ -182,14 +172,14 @@ void recomputeColumn(IncrementalSmoother::State& s, int j) {
     const auto it = std::lower_bound(nk.L_rows.begin(), nk.L_rows.end(), j);
     const std::size_t p = static_cast<std::size_t>(it - nk.L_rows.begin());
     const Matrix6& L_jk = nk.L_blocks[p];
-    D.noalias() -= L_jk * L_jk.transpose();
+    kernels::subtractProductTransposed(L_jk, L_jk, D);
     r.noalias() -= L_jk * nk.y;
     for (std::size_t q = p + 1; q < nk.L_rows.size(); ++q) {
       kernels::subtractProductTransposed(nk.L_blocks[q], L_jk, slot(nk.L_rows[q]));
     }
   }
   Matrix6 L_jj;
-  bool positive = choleskyLower(D, L_jj);
+  bool positive = kernels::choleskyLower(D, L_jj);
   for (int e = 0; e < 6; ++e) {
     positive = positive && L_jj(e, e) * L_jj(e, e) > 1e-12 * nj.H_diag(e, e);
   }
@@ -197,23 +187,23 @@ void recomputeColumn(IncrementalSmoother::State& s, int j) {
     for (int i : s.acc_rows) s.slot_of_row[i] = -1;
     s.throwIndeterminant(j);
   }
-  nj.L_diag = L_jj;
-  nj.L_diag_inv = lowerTriangularInverse(L_jj);
-  nj.y.noalias() = nj.L_diag_inv * r;
+  const Matrix6 L_diag_inv = kernels::lowerTriangularInverse(L_jj);
+  const Vector6 y = L_diag_inv * r;
 
   // The old rows took the first slots, so a row is new iff its slot is past them.
   const int old_count = static_cast<int>(nj.L_rows.size());
   std::sort(s.acc_rows.begin(), s.acc_rows.end());
-  nj.L_rows.resize(s.acc_rows.size());
-  nj.L_blocks.resize(s.acc_rows.size());
+  s.merged_rows.resize(s.acc_rows.size());
+  s.merged_L.resize(s.acc_rows.size());
   for (std::size_t q = 0; q < s.acc_rows.size(); ++q) {
     const int i = s.acc_rows[q];
     const int acc_slot = s.slot_of_row[i];
     s.slot_of_row[i] = -1;
-    nj.L_rows[q] = i;
-    nj.L_blocks[q].noalias() = s.acc_blocks[acc_slot] * nj.L_diag_inv.transpose();
+    s.merged_rows[q] = i;
+    s.merged_L[q].noalias() = s.acc_blocks[acc_slot] * L_diag_inv.transpose();
     if (acc_slot >= old_count) s.mutableNode(i).row_struct.push_back(j);
   }
+  s.installColumn(j, L_jj, L_diag_inv, y, s.merged_rows, s.merged_L);
   s.num_L_blocks += s.acc_rows.size() - static_cast<std::size_t>(old_count);
 }
 
@@ -263,13 +253,12 @@ void IncrementalSmoother::State::backSubstitute(const std::vector<int>& start, b
     heap.pop_back();
     VarNode& nj = nodes[j];
     Vector6 r = nj.y;
-    for (std::size_t q = 0; q < nj.L_rows.size(); ++q) {
-      r.noalias() -= nj.L_blocks[q].transpose() * nodes[nj.L_rows[q]].delta;
-    }
-    const Vector6 delta = nj.L_diag_inv.transpose() * r;
-    const double change = maxAbs(delta - nj.delta, 6);
-    nj.delta = delta;
-    if (!nj.relinearize_candidate && maxAbs(delta, nj.dim) > params.relinearize_threshold) {
+    kernels::subtractTransposedGather(nj.L_blocks.data(), nj.L_rows.data(), nj.L_rows.size(),
+                                      delta.data(), r);
+    const Vector6 delta_j = nj.L_diag_inv.transpose() * r;
+    const double change = maxAbs(delta_j - delta[j], 6);
+    delta[j] = delta_j;
+    if (!nj.relinearize_candidate && maxAbs(delta_j, nj.dim) > params.relinearize_threshold) {
       nj.relinearize_candidate = true;
       candidates.push_back(j);
     }

@@ -12,7 +12,7 @@ namespace lcl::backend {
 namespace {
 
 /// New-to-old permutation of the positions, or empty if CSYMAMD failed.
-std::vector<int> constrainedOrdering(const std::vector<VarNode>& nodes) {
+std::vector<int> constrainedOrdering(const std::vector<VarNode>& nodes, std::size_t recent) {
   const int n = static_cast<int>(nodes.size());
   std::vector<int> count(n + 1, 0);
   for (int j = 0; j < n; ++j) {
@@ -31,8 +31,10 @@ std::vector<int> constrainedOrdering(const std::vector<VarNode>& nodes) {
       A[next[i]++] = j;
     }
   }
+  // The `recent` newest variables (the last one always among them) are eliminated last.
+  const std::size_t newest = nodes[n - 1].serial;
   std::vector<int> cmember(n, 0);
-  cmember[n - 1] = 1;  // the newest variable is eliminated last
+  for (int j = 0; j < n; ++j) cmember[j] = nodes[j].serial + recent > newest ? 1 : 0;
   std::vector<int> perm(n + 1);
   int stats[CCOLAMD_STATS];
   if (!csymamd(n, A.data(), p.data(), perm.data(), nullptr, stats, &std::calloc, &std::free,
@@ -47,24 +49,28 @@ std::vector<int> constrainedOrdering(const std::vector<VarNode>& nodes) {
 
 bool IncrementalSmoother::State::reorder() {
   if (nodes.size() < 2) return false;
-  const std::vector<int> perm = constrainedOrdering(nodes);
+  const std::vector<int> perm =
+      constrainedOrdering(nodes, static_cast<std::size_t>(params.recent_variables_last));
   if (perm.empty()) return false;
   const int n = static_cast<int>(nodes.size());
   std::vector<int> new_position(n);
   for (int p = 0; p < n; ++p) new_position[perm[p]] = p;
 
   std::vector<VarNode> fresh(n);
+  std::vector<Vector6> fresh_delta(n);
   for (int p = 0; p < n; ++p) {
+    fresh_delta[p] = delta[perm[p]];
     const VarNode& old = nodes[perm[p]];
     VarNode& node = fresh[p];
     node.key = old.key;
+    node.serial = old.serial;
     node.dim = old.dim;
     node.theta = old.theta;
-    node.delta = old.delta;
     node.factors = old.factors;
     for (int e = node.dim; e < 6; ++e) node.H_diag(e, e) = 1.0;
   }
   std::vector<VarNode> old_nodes = std::exchange(nodes, std::move(fresh));
+  std::vector<Vector6> old_delta = std::exchange(delta, std::move(fresh_delta));
   std::vector<int> old_factor_positions = factor_positions;
   const std::vector<int> old_candidates = std::exchange(candidates, {});
   const std::size_t old_H = num_H_blocks, old_L = num_L_blocks;
@@ -82,6 +88,7 @@ bool IncrementalSmoother::State::reorder() {
     refactor();
   } catch (const Error&) {
     nodes = std::move(old_nodes);
+    delta = std::move(old_delta);
     factor_positions = std::move(old_factor_positions);
     candidates = old_candidates;
     for (int p = 0; p < n; ++p) position[nodes[p].key] = p;

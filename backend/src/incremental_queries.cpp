@@ -27,15 +27,16 @@ void IncrementalSmoother::throwTypeMismatch(Key key) {
 
 Values IncrementalSmoother::estimate() const {
   Values values;
-  for (const VarNode& node : state_->nodes) {
-    values.insert(node.key, retract(node.theta, node.delta.head(node.dim)));
+  for (std::size_t p = 0; p < state_->nodes.size(); ++p) {
+    const VarNode& node = state_->nodes[p];
+    values.insert(node.key, retract(node.theta, state_->delta[p].head(node.dim)));
   }
   return values;
 }
 
 Value IncrementalSmoother::estimateValue(Key key) const {
   const VarNode& node = nodeOf(*state_, key);
-  return retract(node.theta, node.delta.head(node.dim));
+  return retract(node.theta, state_->delta[state_->position.at(key)].head(node.dim));
 }
 
 MatrixX IncrementalSmoother::marginalCovariance(Key key) const {

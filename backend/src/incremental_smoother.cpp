@@ -50,6 +50,10 @@ void IncrementalSmootherParams::validate() const {
     throw InvalidArgument("IncrementalSmootherParams.wildfire_threshold must be >= 0, got " +
                           std::to_string(wildfire_threshold));
   }
+  if (recent_variables_last < 1) {
+    throw InvalidArgument("IncrementalSmootherParams.recent_variables_last must be >= 1, got " +
+                          std::to_string(recent_variables_last));
+  }
   if (!(fill_growth_for_reorder > 1)) {
     throw InvalidArgument("IncrementalSmootherParams.fill_growth_for_reorder must be > 1, got " +
                           std::to_string(fill_growth_for_reorder));
@@ -131,7 +135,9 @@ void validateUpdate(const IncrementalSmoother::State& s, const std::vector<Facto
 void beginJournal(IncrementalSmoother::State& s) {
   Journal& j = s.journal;
   j.touched.clear();
+  j.num_columns = 0;
   j.removed.clear();
+  j.deltas.clear();
   j.num_nodes = s.nodes.size();
   j.num_factor_slots = s.factors.size();
   j.num_factor_positions = s.factor_positions.size();
@@ -150,11 +156,23 @@ void rollback(IncrementalSmoother::State& s) {
     s.nodes[p] = j.saved[t];
     s.theta.update(s.nodes[p].key, s.nodes[p].theta);
   }
+  for (std::size_t t = 0; t < j.num_columns; ++t) {
+    SavedColumn& saved = j.columns[t];
+    VarNode& node = s.nodes[saved.position];
+    node.L_diag = saved.L_diag;
+    node.L_diag_inv = saved.L_diag_inv;
+    node.y = saved.y;
+    std::swap(node.L_rows, saved.L_rows);
+    std::swap(node.L_blocks, saved.L_blocks);
+  }
   for (std::size_t p = j.num_nodes; p < s.nodes.size(); ++p) {
     s.theta.erase(s.nodes[p].key);
     s.position.erase(s.nodes[p].key);
   }
   s.nodes.resize(j.num_nodes);
+  s.delta.resize(j.num_nodes);
+  for (const auto& [p, delta] : j.deltas) s.delta[p] = delta;
+  s.next_serial = s.nodes.empty() ? 0 : s.nodes.back().serial + 1;
   s.factors.resize(j.num_factor_slots);
   s.factor_positions.resize(j.num_factor_positions);
   for (const auto& [id, factor] : j.removed) s.factors[id].factor = factor;
@@ -174,12 +192,14 @@ void addVariables(IncrementalSmoother::State& s, const Values& new_values) {
   for (Key key : keys) {
     VarNode node;
     node.key = key;
+    node.serial = s.next_serial++;
     node.theta = new_values.valueAt(key);
     node.dim = tangentDim(node.theta);
     for (int e = node.dim; e < 6; ++e) node.H_diag(e, e) = 1.0;  // padding, decoupled
     s.position.emplace(key, static_cast<int>(s.nodes.size()));
     s.theta.insert(key, node.theta);
     s.nodes.push_back(std::move(node));
+    s.delta.push_back(Vector6::Zero());
     ++s.num_L_blocks;
     ++s.num_H_blocks;
   }
@@ -205,7 +225,7 @@ std::size_t relinearize(IncrementalSmoother::State& s) {
   for (int p : s.candidates) {
     VarNode& node = s.mutableNode(p);
     node.relinearize_candidate = false;
-    if (maxAbs(node.delta, node.dim) > s.params.relinearize_threshold) {
+    if (maxAbs(s.delta[p], node.dim) > s.params.relinearize_threshold) {
       moved.push_back(p);
     }
   }
@@ -223,12 +243,29 @@ std::size_t relinearize(IncrementalSmoother::State& s) {
   for (FactorId id : affected) s.accumulateFactor(id, -1.0);
   for (int p : moved) {
     VarNode& node = s.mutableNode(p);
-    node.theta = retract(node.theta, node.delta.head(node.dim));
-    node.delta.setZero();
+    node.theta = retract(node.theta, s.delta[p].head(node.dim));
+    s.journal.deltas.emplace_back(p, s.delta[p]);
+    s.delta[p].setZero();
     s.theta.update(node.key, node.theta);
   }
   for (FactorId id : affected) s.accumulateFactor(id, +1.0);
   return moved.size();
+}
+
+/// Whether this update's new factors go into L by rank updates (`possible`: no factor removed,
+/// no variable relinearized).
+bool chooseRankUpdates(IncrementalSmoother::State& s, const std::vector<FactorPtr>& new_factors,
+                       bool possible) {
+  using Insertion = IncrementalSmootherParams::FactorInsertion;
+  switch (s.params.factor_insertion) {
+    case Insertion::kRecompute:
+      return false;
+    case Insertion::kRankUpdate:
+      return possible;
+    case Insertion::kCheaper:
+      return possible && s.rankUpdatesCheaper(new_factors);
+  }
+  return false;
 }
 
 FactorId addFactor(IncrementalSmoother::State& s, const FactorPtr& factor) {
@@ -244,7 +281,21 @@ FactorId addFactor(IncrementalSmoother::State& s, const FactorPtr& factor) {
   }
   s.factors.push_back(slot);
   ++s.num_active_factors;
+  const std::size_t seeds_before = s.seeds.size();
   s.accumulateFactor(id, +1.0);
+  if (s.rank_mode && s.rankUpdate(s.factor_positions.data() + slot.begin, slot.count)) {
+    // The columns of pre-existing variables are up to date: refactor() need not see them.
+    const auto first_new = static_cast<int>(s.journal.num_nodes);
+    auto kept = s.seeds.begin() + static_cast<std::ptrdiff_t>(seeds_before);
+    for (auto it = kept; it != s.seeds.end(); ++it) {
+      if (*it < first_new) {
+        s.seed_stamp[*it] = 0;
+      } else {
+        *kept++ = *it;
+      }
+    }
+    s.seeds.erase(kept, s.seeds.end());
+  }
   return id;
 }
 
@@ -259,6 +310,7 @@ UpdateResult IncrementalSmoother::update(const std::vector<FactorPtr>& new_facto
   UpdateResult result;
   ++s.stamp;
   s.seeds.clear();
+  s.rank_updated_columns = 0;
   beginJournal(s);
   try {
     addVariables(s, new_values);
@@ -266,24 +318,27 @@ UpdateResult IncrementalSmoother::update(const std::vector<FactorPtr>& new_facto
     if (++s.update_count % static_cast<std::size_t>(s.params.relinearize_skip) == 0) {
       result.variables_relinearized = relinearize(s);
     }
+    s.rank_mode = chooseRankUpdates(
+        s, new_factors, factors_to_remove.empty() && result.variables_relinearized == 0);
     for (const FactorPtr& factor : new_factors) {
       result.new_factor_ids.push_back(addFactor(s, factor));
     }
-    result.variables_reeliminated = s.refactor();
+    s.refactor();
   } catch (...) {
     rollback(s);
     throw;
   }
   s.journaling = false;
-  // The recomputed columns are exactly those marked by refactor() with the current stamp.
+  // The changed columns: every pre-existing one rewritten (journaled) and every new one.
   std::vector<int> changed;
-  changed.reserve(result.variables_reeliminated);
-  for (int j : s.journal.touched) {
-    if (s.solve_stamp[j] == s.stamp) changed.push_back(j);
+  for (std::size_t t = 0; t < s.journal.num_columns; ++t) {
+    changed.push_back(s.journal.columns[t].position);
   }
   for (std::size_t p = s.journal.num_nodes; p < s.nodes.size(); ++p) {
     changed.push_back(static_cast<int>(p));
   }
+  result.variables_reeliminated = changed.size();
+  result.variables_rank_updated = s.rank_updated_columns;
   s.backSubstitute(changed, false);
   if (s.params.reordering == IncrementalSmootherParams::Reordering::kConstrainedColamd &&
       s.num_H_blocks > 0) {

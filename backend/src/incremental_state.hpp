@@ -24,9 +24,9 @@ inline double maxAbs(const Vector6& v, int dim) {
 /// One variable: its column of H (lower part), of L, and its row structure in L.
 struct VarNode {
   Key key;
+  std::size_t serial = 0;  // insertion count: larger is newer
   int dim = 6;
   Value theta;  // linearization point
-  Vector6 delta = Vector6::Zero();
   Vector6 y = Vector6::Zero();
   Vector6 b = Vector6::Zero();  // -J^T r summed over the factors
   Matrix6 H_diag = Matrix6::Zero();
@@ -47,16 +47,31 @@ struct FactorSlot {
   std::uint32_t count = 0;
 };
 
-/// Undo log of one update: copies of every pre-existing node before its first change.
+/// The factor data of one column (L, its diagonal inverse, y), as before an update.
+struct SavedColumn {
+  int position = 0;
+  Matrix6 L_diag;
+  Matrix6 L_diag_inv;
+  Vector6 y;
+  std::vector<int> L_rows;
+  std::vector<Matrix6> L_blocks;
+};
+
+/// Undo log of one update: copies of every pre-existing node before its first change, and of
+/// the factor data of every pre-existing column before it is first rewritten (kept apart:
+/// rewriting a column is the common change and its vectors are swapped in, not copied).
 struct Journal {
   std::vector<int> touched;
   std::vector<VarNode> saved;  // capacity reused between updates
+  std::vector<SavedColumn> columns;
+  std::size_t num_columns = 0;
   std::size_t num_nodes = 0;
   std::size_t num_factor_slots = 0;
   std::size_t num_factor_positions = 0;
   std::size_t num_active_factors = 0;
   std::size_t update_count = 0;
   std::vector<std::pair<FactorId, FactorPtr>> removed;
+  std::vector<std::pair<int, Vector6>> deltas;  // reset by relinearization
   std::vector<int> candidates;
   std::size_t num_H_blocks = 0;
   std::size_t num_L_blocks = 0;
@@ -65,12 +80,14 @@ struct Journal {
 struct IncrementalSmoother::State {
   IncrementalSmootherParams params;
   std::vector<VarNode> nodes;  // by position in the ordering
+  std::vector<Vector6> delta;  // by position; apart from the nodes for back-substitution's reads
   std::unordered_map<Key, int> position;
   Values theta;  // mirror of nodes[*].theta for Factor::linearize
   std::vector<FactorSlot> factors;
   std::vector<int> factor_positions;
   std::size_t num_active_factors = 0;
   std::size_t update_count = 0;
+  std::size_t next_serial = 0;
   std::vector<int> candidates;  // positions with relinearize_candidate set
   std::size_t num_H_blocks = 0;
   std::size_t num_L_blocks = 0;
@@ -80,7 +97,8 @@ struct IncrementalSmoother::State {
   Journal journal;
   bool journaling = false;
   std::uint32_t stamp = 1;
-  std::vector<std::uint32_t> journal_stamp, seed_stamp, solve_stamp, factor_stamp_by_pos;
+  std::vector<std::uint32_t> journal_stamp, column_stamp, seed_stamp, solve_stamp,
+      factor_stamp_by_pos;
   std::vector<std::uint32_t> factor_stamp;
 
   // Workspaces, kept between updates so that steady state does not allocate.
@@ -90,9 +108,20 @@ struct IncrementalSmoother::State {
   std::vector<Matrix6> acc_blocks;
   std::vector<int> heap;
   std::vector<int> seeds;
+  std::vector<int> w_rows, merged_rows;
+  std::vector<Matrix6> w_blocks, merged_L, merged_W;
+  /// New factors go into L by rankUpdate() in this update (no removal, no relinearization).
+  bool rank_mode = false;
+  std::size_t rank_updated_columns = 0;  // in this update, with repeats
+  std::vector<std::uint32_t> plan_stamp;
+  std::uint32_t plan_stamp_value = 0;
 
   /// The node at `j`, journaled before its first change in the current update.
   VarNode& mutableNode(int j);
+  /// Replaces the factor data of column j (journaled the first time in an update): swaps in
+  /// `rows` and `blocks`, which come back holding spare buffers.
+  void installColumn(int j, const Matrix6& L_diag, const Matrix6& L_diag_inv, const Vector6& y,
+                     std::vector<int>& rows, std::vector<Matrix6>& blocks);
   /// Grows the per-position arrays to the number of nodes.
   void resizeWorkspaces();
   /// Adds `sign` times the linearization of factor `id` at theta to H and b; marks its
@@ -100,6 +129,14 @@ struct IncrementalSmoother::State {
   void accumulateFactor(FactorId id, double sign);
   /// Marks position `j` as a variable whose column of H changed.
   void addSeed(int j);
+  /// Adds the factor just linearized (its variables at `pos`) to the columns of L and y of
+  /// the pre-existing variables by a rank update along the elimination-tree path; the
+  /// columns of new variables are left to refactor(). False (nothing changed) if its residual has
+  /// more than 6 entries.
+  bool rankUpdate(const int* pos, std::uint32_t count);
+  /// Whether adding `new_factors` by rankUpdate() takes fewer block products than
+  /// recomputing the union of their paths, estimated on the current structure.
+  bool rankUpdatesCheaper(const std::vector<FactorPtr>& new_factors);
   /// Recomputes the columns of L (and y) of every ancestor of the seeds; returns how many.
   std::size_t refactor();
   /// Recomputes delta from the root down, starting from `start` and spreading below while the

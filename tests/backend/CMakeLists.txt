@@ -14,5 +14,6 @@ lcl_add_test(lcl_incremental_tests
   SOURCES
     block_kernels_test.cpp
     incremental_errors_test.cpp
+    incremental_rank_update_test.cpp
     incremental_smoother_test.cpp
   LIBS lcl::backend lcl::factors)

@@ -20,6 +20,7 @@ class BadUpdate : public ::testing::Test {
     before_ = smoother_.estimate();
     error_before_ = smoother_.error();
     factors_before_ = smoother_.numFactors();
+    for (Key key : before_.keys()) covariances_before_.push_back(smoother_.marginalCovariance(key));
   }
 
   /// The state is unchanged, and an ordinary update afterwards still works.
@@ -30,6 +31,10 @@ class BadUpdate : public ::testing::Test {
     const Values now = smoother_.estimate();
     for (Key key : before_.keys()) {
       ASSERT_TRUE(now.at<SE3>(key).isApprox(before_.at<SE3>(key), 0.0)) << key;
+    }
+    // The factor itself is restored, not only the estimate.
+    for (std::size_t k = 0; k < before_.size(); ++k) {
+      ASSERT_EQ(smoother_.marginalCovariance(before_.keys()[k]), covariances_before_[k]) << k;
     }
     Values next;
     next.insert(Key(100), before_.at<SE3>(Key(29)));
@@ -43,6 +48,7 @@ class BadUpdate : public ::testing::Test {
   Values before_;
   double error_before_ = 0;
   std::size_t factors_before_ = 0;
+  std::vector<MatrixX> covariances_before_;
 };
 
 TEST_F(BadUpdate, FactorOnKeyWithoutValue) {

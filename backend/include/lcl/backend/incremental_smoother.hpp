@@ -46,10 +46,25 @@ struct IncrementalSmootherParams {
   /// (max abs entry, rad / m). 0 recomputes every delta that depends on a changed one. >= 0.
   double wildfire_threshold = 1e-3;
 
+  /// How new factors enter L in updates that remove no factor and relinearize no variable
+  /// (the others recompute the affected columns). The factor is the same up to rounding.
+  enum class FactorInsertion {
+    /// Whichever of the two below takes fewer block products on the current structure.
+    kCheaper,
+    /// A block rank update along each factor's elimination-tree path: about 4 block products
+    /// per nonzero block of each column on the path, per factor.
+    kRankUpdate,
+    /// Recompute the columns on the union of the paths (left-looking): about one block
+    /// product per block of the descendants' columns at and below each column's row.
+    kRecompute,
+  };
+  FactorInsertion factor_insertion = FactorInsertion::kCheaper;
+
   /// Ordering of the variables in the factorization.
   enum class Reordering {
-    /// Constrained minimum degree (SuiteSparse CSYMAMD) with the newest variables forced last,
-    /// recomputed (and the factor rebuilt) when the fill grows by `fill_growth_for_reorder`.
+    /// Constrained minimum degree (SuiteSparse CSYMAMD) with the `recent_variables_last`
+    /// newest variables forced last, recomputed (and the factor rebuilt) when the fill grows
+    /// by `fill_growth_for_reorder`.
     kConstrainedColamd,
     /// Insertion order, never changed: newest last. Optimal for chains with few loops.
     kNatural,
@@ -57,7 +72,10 @@ struct IncrementalSmootherParams {
   Reordering reordering = Reordering::kConstrainedColamd;
   /// Reorder when the number of nonzero blocks of L per block of H has grown by this factor
   /// since the last ordering (> 1).
-  double fill_growth_for_reorder = 1.5;
+  double fill_growth_for_reorder = 1.2;
+  /// How many of the newest variables the reordering keeps at the end (>= 1): new factors
+  /// mostly touch recent variables, and a variable near the end has a short path to the root.
+  int recent_variables_last = 10;
 
   /// Throws lcl::InvalidArgument naming the field and its value.
   void validate() const;
@@ -69,8 +87,10 @@ struct UpdateResult {
   std::vector<FactorId> new_factor_ids;
   /// Variables whose linearization point moved in this update.
   std::size_t variables_relinearized = 0;
-  /// Block columns of L recomputed in this update.
+  /// Block columns of L changed in this update (recomputed or rank-updated).
   std::size_t variables_reeliminated = 0;
+  /// Column rank updates made in this update (one per column on each new factor's path).
+  std::size_t variables_rank_updated = 0;
   /// Whether the ordering was recomputed (and the whole factor rebuilt).
   bool reordered = false;
   /// Wall time of the update (s).

@@ -1,0 +1,133 @@
+// Adding one factor to the block Cholesky factor of IncrementalSmoother without recomputing
+// columns: L' L'^T = L L^T + W W^T with W = J^T (the factor's whitened Jacobian, one 6x6 block
+// per variable, the residual padded to 6 columns), column by column up the elimination tree
+// with one orthogonal transform per column; y = L^-1 b rides along as the augmented row.
+// Derivation in docs/math/incremental_smoother.md ("Rank updates").
+#include <Eigen/QR>
+#include <algorithm>
+#include <numeric>
+
+#include "block_kernels.hpp"
+#include "incremental_state.hpp"
+
+namespace lcl::backend {
+namespace {
+
+using kernels::Matrix12;
+using Matrix12x6 = Eigen::Matrix<double, 12, 6>;
+using RowVector12 = Eigen::Matrix<double, 1, 12>;
+
+/// Orthogonal Q with [L_jj W_j] Q = [L'_jj 0], L'_jj lower triangular with a positive diagonal.
+void columnTransform(const Matrix6& L_jj, const Matrix6& W_j, Matrix6& L_new, Matrix12& Q) {
+  Matrix12x6 Z_transposed;
+  Z_transposed.topRows<6>() = L_jj.transpose();
+  Z_transposed.bottomRows<6>() = W_j.transpose();
+  const Eigen::HouseholderQR<Matrix12x6> qr(Z_transposed);
+  Q = qr.householderQ();
+  L_new = qr.matrixQR().topRows<6>().triangularView<Eigen::Upper>().transpose();
+  for (int e = 0; e < 6; ++e) {
+    if (L_new(e, e) < 0) {
+      L_new.col(e) = -L_new.col(e);
+      Q.col(e) = -Q.col(e);
+    }
+  }
+}
+
+}  // namespace
+
+bool IncrementalSmoother::State::rankUpdatesCheaper(const std::vector<FactorPtr>& new_factors) {
+  // Block products: a rank update costs about 4 per block of each column on a factor's path
+  // (one 6x12 by 12x12 product), per factor; recomputing a column costs one per block of its
+  // descendants' columns at and below its row, once for the union of the paths.
+  const int first_new = static_cast<int>(journal.num_nodes);
+  ++plan_stamp_value;
+  plan_stamp.resize(nodes.size(), 0);
+  double rank_cost = 0;
+  double recompute_cost = 0;
+  for (const FactorPtr& factor : new_factors) {
+    int j = first_new;
+    for (Key key : factor->keys()) j = std::min(j, position.at(key));
+    while (j < first_new) {
+      const VarNode& nj = nodes[j];
+      rank_cost += 4.0 * static_cast<double>(nj.L_rows.size() + 2);
+      if (plan_stamp[j] != plan_stamp_value) {
+        plan_stamp[j] = plan_stamp_value;
+        recompute_cost += static_cast<double>(nj.L_rows.size());
+        for (int k : nj.row_struct) {
+          const std::vector<int>& rows = nodes[k].L_rows;
+          recompute_cost +=
+              static_cast<double>(rows.end() - std::lower_bound(rows.begin(), rows.end(), j));
+        }
+      }
+      if (nj.L_rows.empty()) break;
+      j = nj.L_rows.front();
+    }
+  }
+  return rank_cost < recompute_cost;
+}
+
+bool IncrementalSmoother::State::rankUpdate(const int* pos, std::uint32_t count) {
+  const LinearizedFactor& lin = linearized;
+  const int k = static_cast<int>(lin.residual.size());
+  if (k > 6) return false;
+  const int first_new = static_cast<int>(journal.num_nodes);
+
+  // W and the augmented row -r^T, rows sorted by position.
+  std::vector<int>& order = heap;  // free between refactor() calls
+  order.resize(count);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [pos](int a, int c) { return pos[a] < pos[c]; });
+  w_rows.clear();
+  w_blocks.clear();
+  for (int a : order) {
+    const MatrixX& J = lin.jacobians[a];
+    w_rows.push_back(pos[a]);
+    w_blocks.emplace_back(Matrix6::Zero());
+    w_blocks.back().topLeftCorner(J.cols(), k) = J.transpose();
+  }
+  Eigen::Matrix<double, 1, 6> w_y = Eigen::Matrix<double, 1, 6>::Zero();
+  w_y.head(k) = -lin.residual.transpose();
+
+  Matrix6 L_new;
+  Matrix12 Q;
+  // The rows of W: the factor's variables, then those of the column last rewritten.
+  const std::vector<int>* rows_of_W = &w_rows;
+  while (!rows_of_W->empty() && rows_of_W->front() < first_new) {
+    const std::vector<int>& W_rows = *rows_of_W;
+    const int j = W_rows.front();
+    const VarNode& nj = nodes[j];
+    columnTransform(nj.L_diag, w_blocks.front(), L_new, Q);
+    // Rows of the new column: the old ones merged with those of W below j (fill).
+    merged_rows.clear();
+    merged_L.clear();
+    merged_W.clear();
+    std::size_t a = 0;
+    std::size_t c = 1;
+    while (a < nj.L_rows.size() || c < W_rows.size()) {
+      const bool from_L = c == W_rows.size() || (a < nj.L_rows.size() && nj.L_rows[a] <= W_rows[c]);
+      const bool from_W = a == nj.L_rows.size() || (c < W_rows.size() && W_rows[c] <= nj.L_rows[a]);
+      const int i = from_L ? nj.L_rows[a] : W_rows[c];
+      if (!from_L) {
+        mutableNode(i).row_struct.push_back(j);
+        ++num_L_blocks;
+      }
+      merged_rows.push_back(i);
+      merged_L.emplace_back();
+      merged_W.emplace_back();
+      kernels::rotatePair(from_L ? &nj.L_blocks[a++] : nullptr, from_W ? &w_blocks[c++] : nullptr,
+                          Q, merged_L.back(), merged_W.back());
+    }
+    RowVector12 augmented;
+    augmented << nj.y.transpose(), w_y;
+    augmented = augmented * Q;
+    w_y = augmented.tail<6>();
+    installColumn(j, L_new, kernels::lowerTriangularInverse(L_new), augmented.head<6>().transpose(),
+                  merged_rows, merged_L);
+    std::swap(w_blocks, merged_W);
+    rows_of_W = &nodes[j].L_rows;
+    ++rank_updated_columns;
+  }
+  return true;
+}
+
+}  // namespace lcl::backend
