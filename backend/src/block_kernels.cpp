@@ -29,16 +29,23 @@ bool hasAvx2Fma() { return __builtin_cpu_supports("avx2") && __builtin_cpu_suppo
 
 namespace {
 
-// Column c of C loses the sum over k of column k of A times B(c, k): rows 0-3 in a 256-bit
-// register, rows 4-5 in a 128-bit one. Raw pointers only: no Eigen code is compiled for AVX2.
+// Column c of C loses the sum over k of column k of A times B(c, k): A stays in registers
+// (rows 0-3 of each column in a 256-bit register, rows 4-5 in a 128-bit one, 12 of the 16),
+// C streams through once. Raw pointers only: no Eigen code is compiled for AVX2.
 __attribute__((target("avx2,fma"))) void subtractAvx2(const double* A, const double* B, double* C) {
+  __m256d a_top[6];
+  __m128d a_bottom[6];
+  for (int k = 0; k < 6; ++k) {
+    a_top[k] = _mm256_loadu_pd(A + 6 * k);
+    a_bottom[k] = _mm_loadu_pd(A + 6 * k + 4);
+  }
   for (int c = 0; c < 6; ++c) {
     __m256d top = _mm256_loadu_pd(C + 6 * c);
     __m128d bottom = _mm_loadu_pd(C + 6 * c + 4);
     for (int k = 0; k < 6; ++k) {
-      const double b = B[c + 6 * k];
-      top = _mm256_fnmadd_pd(_mm256_loadu_pd(A + 6 * k), _mm256_set1_pd(b), top);
-      bottom = _mm_fnmadd_pd(_mm_loadu_pd(A + 6 * k + 4), _mm_set1_pd(b), bottom);
+      const __m256d b = _mm256_broadcast_sd(B + c + 6 * k);
+      top = _mm256_fnmadd_pd(a_top[k], b, top);
+      bottom = _mm_fnmadd_pd(a_bottom[k], _mm256_castpd256_pd128(b), bottom);
     }
     _mm256_storeu_pd(C + 6 * c, top);
     _mm_storeu_pd(C + 6 * c + 4, bottom);

@@ -38,7 +38,9 @@ void columnTransform(const Matrix6& L_jj, const Matrix6& W_j, Matrix6& L_new, Ma
 bool IncrementalSmoother::State::rankUpdatesCheaper(const std::vector<FactorPtr>& new_factors) {
   // Block products: a rank update costs about 4 per block of each column on a factor's path
   // (one 6x12 by 12x12 product), per factor; recomputing a column costs one per block of its
-  // descendants' columns at and below its row, once for the union of the paths.
+  // descendants' columns at and below its row, once for the union of the paths. Those rows are
+  // among the column's own (the elimination tree's row-subset property); half of them is
+  // counted, which keeps this estimate at one step per column.
   const int first_new = static_cast<int>(journal.num_nodes);
   ++plan_stamp_value;
   plan_stamp.resize(nodes.size(), 0);
@@ -52,12 +54,8 @@ bool IncrementalSmoother::State::rankUpdatesCheaper(const std::vector<FactorPtr>
       rank_cost += 4.0 * static_cast<double>(nj.L_rows.size() + 2);
       if (plan_stamp[j] != plan_stamp_value) {
         plan_stamp[j] = plan_stamp_value;
-        recompute_cost += static_cast<double>(nj.L_rows.size());
-        for (int k : nj.row_struct) {
-          const std::vector<int>& rows = nodes[k].L_rows;
-          recompute_cost +=
-              static_cast<double>(rows.end() - std::lower_bound(rows.begin(), rows.end(), j));
-        }
+        const auto rows = static_cast<double>(nj.L_rows.size());
+        recompute_cost += rows + 0.5 * static_cast<double>(nj.row_struct.size()) * (rows + 1);
       }
       if (nj.L_rows.empty()) break;
       j = nj.L_rows.front();
