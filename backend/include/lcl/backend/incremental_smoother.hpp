@@ -11,9 +11,10 @@
 /// - The linear system is the Gauss-Newton normal equations `H delta = b` at the linearization
 ///   point `theta`, with `H = sum J^T J` over the whitened factor Jacobians (factor.hpp). It is
 ///   kept factored as `H = L L^T` in 6x6 blocks (one block column per variable, in an ordering
-///   that keeps the newest variables last). An update recomputes only the block columns that are
-///   ancestors, in the elimination tree, of the variables whose rows of `H` changed; untouched
-///   columns keep their numbers. See docs/math/incremental_smoother.md.
+///   that keeps the newest variables last). An update changes only the block columns that are
+///   ancestors, in the elimination tree, of the variables whose rows of `H` changed, by a rank
+///   update for new factors or by recomputation; untouched columns keep their numbers. See
+///   docs/math/incremental_smoother.md.
 /// - Fluid relinearization: every `relinearize_skip` updates, a variable whose current `delta`
 ///   has an entry above `relinearize_threshold` moves its linearization point to `theta ⊕ delta`
 ///   and its factors are relinearized.
