@@ -12,7 +12,7 @@ namespace lcl::backend {
 namespace {
 
 /// New-to-old permutation of the positions, or empty if CSYMAMD failed.
-std::vector<int> constrainedOrdering(const std::vector<VarNode>& nodes, std::size_t recent) {
+std::vector<int> constrainedOrdering(const std::vector<VarNode>& nodes, std::size_t first_recent) {
   const int n = static_cast<int>(nodes.size());
   std::vector<int> count(n + 1, 0);
   for (int j = 0; j < n; ++j) {
@@ -31,10 +31,10 @@ std::vector<int> constrainedOrdering(const std::vector<VarNode>& nodes, std::siz
       A[next[i]++] = j;
     }
   }
-  // The `recent` newest variables (the last one always among them) are eliminated last.
-  const std::size_t newest = nodes[n - 1].serial;
+  // The variables inserted at or after `first_recent` (the newest always among them) are
+  // eliminated last.
   std::vector<int> cmember(n, 0);
-  for (int j = 0; j < n; ++j) cmember[j] = nodes[j].serial + recent > newest ? 1 : 0;
+  for (int j = 0; j < n; ++j) cmember[j] = nodes[j].serial >= first_recent ? 1 : 0;
   std::vector<int> perm(n + 1);
   int stats[CCOLAMD_STATS];
   if (!csymamd(n, A.data(), p.data(), perm.data(), nullptr, stats, &std::calloc, &std::free,
@@ -49,8 +49,9 @@ std::vector<int> constrainedOrdering(const std::vector<VarNode>& nodes, std::siz
 
 bool IncrementalSmoother::State::reorder() {
   if (nodes.size() < 2) return false;
+  const auto recent = static_cast<std::size_t>(params.recent_variables_last);
   const std::vector<int> perm =
-      constrainedOrdering(nodes, static_cast<std::size_t>(params.recent_variables_last));
+      constrainedOrdering(nodes, next_serial > recent ? next_serial - recent : 0);
   if (perm.empty()) return false;
   const int n = static_cast<int>(nodes.size());
   std::vector<int> new_position(n);

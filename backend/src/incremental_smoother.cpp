@@ -139,6 +139,7 @@ void beginJournal(IncrementalSmoother::State& s) {
   j.removed.clear();
   j.deltas.clear();
   j.num_nodes = s.nodes.size();
+  j.next_serial = s.next_serial;
   j.num_factor_slots = s.factors.size();
   j.num_factor_positions = s.factor_positions.size();
   j.num_active_factors = s.num_active_factors;
@@ -172,7 +173,7 @@ void rollback(IncrementalSmoother::State& s) {
   s.nodes.resize(j.num_nodes);
   s.delta.resize(j.num_nodes);
   for (const auto& [p, delta] : j.deltas) s.delta[p] = delta;
-  s.next_serial = s.nodes.empty() ? 0 : s.nodes.back().serial + 1;
+  s.next_serial = j.next_serial;
   s.factors.resize(j.num_factor_slots);
   s.factor_positions.resize(j.num_factor_positions);
   for (const auto& [id, factor] : j.removed) s.factors[id].factor = factor;

@@ -66,6 +66,7 @@ struct Journal {
   std::vector<SavedColumn> columns;
   std::size_t num_columns = 0;
   std::size_t num_nodes = 0;
+  std::size_t next_serial = 0;
   std::size_t num_factor_slots = 0;
   std::size_t num_factor_positions = 0;
   std::size_t num_active_factors = 0;

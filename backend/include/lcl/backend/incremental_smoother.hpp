@@ -131,7 +131,8 @@ class IncrementalSmoother {
 
   /// Marginal covariance of `key` in its tangent (SE3: [omega; v], rad / m) under the current
   /// linearization: the block of `H^-1`. Cost is proportional to the path from the variable to
-  /// the root of the elimination tree: one 6x6 inverse for the newest variable. Throws
+  /// the root of the elimination tree: one 6x6 inverse for the last variable in the ordering
+  /// (the newest, or right after a reorder one of the `recent_variables_last` newest). Throws
   /// KeyNotFound.
   MatrixX marginalCovariance(Key key) const;
 
