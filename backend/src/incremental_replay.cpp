@@ -33,8 +33,20 @@ ReplayResult replayIncrementally(const std::vector<FactorPtr>& factors, const Va
   IncrementalSmoother smoother(params);
   ReplayResult result;
   result.update_ms.reserve(keys.size());
+  Values pending;  // vertices that had no factor to an earlier one yet
+  auto run = [&](const std::vector<FactorPtr>& new_factors, const Values& new_values) {
+    const UpdateResult update = smoother.update(new_factors, new_values);
+    result.update_ms.push_back(update.time_s * 1e3);
+    result.total_time_s += update.time_s;
+  };
   for (std::size_t r = 0; r < keys.size(); ++r) {
     const Key key = keys[r];
+    if (r > 0 && due[r].empty()) {
+      // Without a factor the smoother cannot place it: it goes in with the first factor on it.
+      pending.insert(key, initial.valueAt(key));
+      run({}, Values());
+      continue;
+    }
     // Newest known neighbour through one of the due factors.
     Key ref = key;
     std::size_t ref_rank = 0;
@@ -42,7 +54,7 @@ ReplayResult replayIncrementally(const std::vector<FactorPtr>& factors, const Va
     for (const FactorPtr& factor : due[r]) {
       for (Key other : factor->keys()) {
         const auto it = rank.find(other);
-        if (other == key || it == rank.end() || it->second >= r) continue;
+        if (other == key || it == rank.end() || it->second >= r || pending.exists(other)) continue;
         if (!has_ref || it->second > ref_rank) {
           ref = other;
           ref_rank = it->second;
@@ -59,10 +71,24 @@ ReplayResult replayIncrementally(const std::vector<FactorPtr>& factors, const Va
     } else {
       new_values.insert(key, guess);
     }
-    const UpdateResult update = smoother.update(due[r], new_values);
-    result.update_ms.push_back(update.time_s * 1e3);
-    result.total_time_s += update.time_s;
+    for (const FactorPtr& factor : due[r]) {
+      for (Key other : factor->keys()) {
+        if (!pending.exists(other)) continue;
+        // Placed like the new vertex: the same relative pose as in `initial`.
+        const Value& mine = new_values.valueAt(key);
+        if (std::holds_alternative<SE3>(mine) && std::holds_alternative<SE3>(guess) &&
+            std::holds_alternative<SE3>(pending.valueAt(other))) {
+          new_values.insert(
+              other, std::get<SE3>(mine) * std::get<SE3>(guess).between(pending.at<SE3>(other)));
+        } else {
+          new_values.insert(other, pending.valueAt(other));
+        }
+        pending.erase(other);
+      }
+    }
+    run(due[r], new_values);
   }
+  if (!pending.empty()) smoother.update({}, pending);  // never constrained: throws, naming it
   for (; result.settle_updates < max_settle_updates && !result.settled; ++result.settle_updates) {
     const Values before = smoother.estimate();
     result.total_time_s += smoother.update({}, {}).time_s;

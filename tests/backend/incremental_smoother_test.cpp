@@ -132,6 +132,33 @@ TEST(IncrementalSmoother, DefaultParamsReachOptimumWithinTolerance) {
   EXPECT_LT(replay.final_error, 1.01 * g.all().error(optimum) + 1e-6);
 }
 
+TEST(IncrementalSmoother, ReplayPlacesAVertexWithOnlyLaterNeighbours) {
+  // x12's only factors go to x13 and x14 (cubicle.g2o has such a vertex): its own update is
+  // empty and it enters with x13's, which also has a factor to x11.
+  auto g = makeLoopGraph(40, 6);
+  std::vector<FactorPtr> factors;
+  for (const FactorPtr& f : g.factors) {
+    const KeyVector& keys = f->keys();
+    const bool from_earlier_to_12 = (keys[0] == Key(12) && keys[1].index() < 12) ||
+                                    (keys[1] == Key(12) && keys[0].index() < 12);
+    if (!from_earlier_to_12) factors.push_back(f);
+  }
+  const NoiseModel noise = NoiseModel::Isotropic(6, 0.1);
+  for (const auto& [a, b] : {std::pair{12, 14}, std::pair{11, 13}}) {
+    factors.push_back(std::make_shared<BetweenFactor>(
+        Key(a), Key(b), testing::circlePose(a, 40).between(testing::circlePose(b, 40)), noise));
+  }
+  FactorGraph graph;
+  for (const auto& f : g.anchors) graph.add(f);
+  for (const auto& f : factors) graph.add(f);
+  const ReplayResult replay = replayIncrementally(factors, g.initial, g.anchors,
+                                                  tightParams(Reordering::kConstrainedColamd));
+  EXPECT_EQ(replay.update_ms.size(), g.initial.size());
+  EXPECT_EQ(replay.values.size(), g.initial.size());
+  const Values optimum = batchOptimum(graph, g.initial);
+  EXPECT_NEAR(replay.final_error, graph.error(optimum), 1e-3 * graph.error(optimum));
+}
+
 TEST(IncrementalSmootherParams, ValidateNamesTheField) {
   IncrementalSmootherParams params;
   params.relinearize_skip = 0;

@@ -172,9 +172,13 @@ struct ReplayResult {
 /// (e.g. a prior on the first vertex) go in with the first vertex they can. A new vertex starts
 /// at `estimate(ref) * initial(ref)^-1 * initial(new)` for its newest already-known neighbour
 /// `ref` (the chained odometry when `initial` is chained odometry), or at `initial(new)` when it
-/// has none or is not SE3. After the last vertex, up to `max_settle_updates` updates without new
-/// factors follow, until no variable moves by more than 1e-12 in any tangent component (the
-/// iSAM2 benchmarks use none: the default 0). Throws what update() throws.
+/// has none or is not SE3. A later vertex with no factor to an earlier one (cubicle.g2o has one)
+/// gets an empty update and goes in with the first factor on it, placed by the relative pose in
+/// `initial` to that update's vertex: the smoother rejects a variable without factors as
+/// indeterminant, where iSAM2 leaves it out of the linear system. After the last vertex, up to
+/// `max_settle_updates` updates without new factors follow, until no variable moves by more than
+/// 1e-12 in any tangent component (the iSAM2 benchmarks use none: the default 0). Throws what
+/// update() throws.
 ReplayResult replayIncrementally(const std::vector<FactorPtr>& factors, const Values& initial,
                                  const std::vector<FactorPtr>& anchor_factors,
                                  const IncrementalSmootherParams& params = {},
