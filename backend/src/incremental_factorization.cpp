@@ -75,6 +75,7 @@ void IncrementalSmoother::State::resizeWorkspaces() {
   column_stamp.resize(n, 0);
   seed_stamp.resize(n, 0);
   solve_stamp.resize(n, 0);
+  plan_stamp.resize(n, 0);
 }
 
 void IncrementalSmoother::State::addSeed(int j) {

@@ -42,8 +42,6 @@ bool IncrementalSmoother::State::rankUpdatesCheaper(const std::vector<FactorPtr>
   // among the column's own (the elimination tree's row-subset property); half of them is
   // counted, which keeps this estimate at one step per column.
   const int first_new = static_cast<int>(journal.num_nodes);
-  ++plan_stamp_value;
-  plan_stamp.resize(nodes.size(), 0);
   double rank_cost = 0;
   double recompute_cost = 0;
   for (const FactorPtr& factor : new_factors) {
@@ -52,8 +50,8 @@ bool IncrementalSmoother::State::rankUpdatesCheaper(const std::vector<FactorPtr>
     while (j < first_new) {
       const VarNode& nj = nodes[j];
       rank_cost += 4.0 * static_cast<double>(nj.L_rows.size() + 2);
-      if (plan_stamp[j] != plan_stamp_value) {
-        plan_stamp[j] = plan_stamp_value;
+      if (plan_stamp[j] != stamp) {
+        plan_stamp[j] = stamp;
         const auto rows = static_cast<double>(nj.L_rows.size());
         recompute_cost += rows + 0.5 * static_cast<double>(nj.row_struct.size()) * (rows + 1);
       }
@@ -71,13 +69,12 @@ bool IncrementalSmoother::State::rankUpdate(const int* pos, std::uint32_t count)
   const int first_new = static_cast<int>(journal.num_nodes);
 
   // W and the augmented row -r^T, rows sorted by position.
-  std::vector<int>& order = heap;  // free between refactor() calls
-  order.resize(count);
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [pos](int a, int c) { return pos[a] < pos[c]; });
+  w_order.resize(count);
+  std::iota(w_order.begin(), w_order.end(), 0);
+  std::sort(w_order.begin(), w_order.end(), [pos](int a, int c) { return pos[a] < pos[c]; });
   w_rows.clear();
   w_blocks.clear();
-  for (int a : order) {
+  for (int a : w_order) {
     const MatrixX& J = lin.jacobians[a];
     w_rows.push_back(pos[a]);
     w_blocks.emplace_back(Matrix6::Zero());

@@ -98,8 +98,7 @@ struct IncrementalSmoother::State {
   Journal journal;
   bool journaling = false;
   std::uint32_t stamp = 1;
-  std::vector<std::uint32_t> journal_stamp, column_stamp, seed_stamp, solve_stamp,
-      factor_stamp_by_pos;
+  std::vector<std::uint32_t> journal_stamp, column_stamp, seed_stamp, solve_stamp, plan_stamp;
   std::vector<std::uint32_t> factor_stamp;
 
   // Workspaces, kept between updates so that steady state does not allocate.
@@ -109,13 +108,11 @@ struct IncrementalSmoother::State {
   std::vector<Matrix6> acc_blocks;
   std::vector<int> heap;
   std::vector<int> seeds;
-  std::vector<int> w_rows, merged_rows;
+  std::vector<int> w_order, w_rows, merged_rows;
   std::vector<Matrix6> w_blocks, merged_L, merged_W;
   /// New factors go into L by rankUpdate() in this update (no removal, no relinearization).
   bool rank_mode = false;
   std::size_t rank_updated_columns = 0;  // in this update, with repeats
-  std::vector<std::uint32_t> plan_stamp;
-  std::uint32_t plan_stamp_value = 0;
 
   /// The node at `j`, journaled before its first change in the current update.
   VarNode& mutableNode(int j);

@@ -86,26 +86,32 @@ TEST_P(RankUpdate, EqualsRecomputationAfterEveryUpdate) {
 
 INSTANTIATE_TEST_SUITE_P(Orderings, RankUpdate,
                          ::testing::Values(Reordering::kNatural, Reordering::kConstrainedColamd),
-                         [](const ::testing::TestParamInfo<Reordering>& param_info) {
-                           return std::string(param_info.param == Reordering::kNatural ? "Natural"
-                                                                                       : "Colamd");
-                         });
+                         testing::orderingName);
 
 TEST(RankUpdate, CheaperChoiceEqualsRecomputation) {
-  const auto g = makeLoopGraph(60, 2);
-  IncrementalSmootherParams cheaper =
-      paramsFor(Insertion::kCheaper, Reordering::kConstrainedColamd);
-  IncrementalSmoother chosen(cheaper);
+  // On a grid 12 poses wide the rank update is the cheaper one for the factors to the row
+  // behind; the choice must take both ways and still give the recomputed estimate.
+  const int rows = 8, cols = 12;
+  const auto g = testing::makeGridGraph(rows, cols);
+  IncrementalSmoother chosen(paramsFor(Insertion::kCheaper, Reordering::kConstrainedColamd));
   IncrementalSmoother recomputed(paramsFor(Insertion::kRecompute, Reordering::kConstrainedColamd));
-  for (int i = 0; i < 60; ++i) {
+  int rank_updates = 0, recomputations = 0;
+  for (int i = 0; i < rows * cols; ++i) {
     std::vector<FactorPtr> factors = factorsEndingAt(g.factors, i);
     if (i == 0) factors.insert(factors.begin(), g.anchors.begin(), g.anchors.end());
     Values values;
     values.insert(Key(i), g.initial.at<SE3>(Key(i)));
-    chosen.update(factors, values);
+    const UpdateResult a = chosen.update(factors, values);
     recomputed.update(factors, values);
+    if (a.variables_rank_updated > 0) {
+      ++rank_updates;
+    } else if (a.variables_reeliminated > 1) {
+      ++recomputations;
+    }
+    ASSERT_LT(maxPoseDifference(chosen.estimate(), recomputed.estimate()), 1e-9) << "update " << i;
   }
-  EXPECT_LT(maxPoseDifference(chosen.estimate(), recomputed.estimate()), 1e-9);
+  EXPECT_GT(rank_updates, 0);
+  EXPECT_GT(recomputations, 0);
 }
 
 TEST(RankUpdate, FailedUpdateRestoresTheFactorExactly) {

@@ -106,10 +106,7 @@ TEST_P(IncrementalOrdering, RemovedPriorEqualsBatchWithoutIt) {
 
 INSTANTIATE_TEST_SUITE_P(Orderings, IncrementalOrdering,
                          ::testing::Values(Reordering::kNatural, Reordering::kConstrainedColamd),
-                         [](const ::testing::TestParamInfo<Reordering>& param_info) {
-                           return std::string(param_info.param == Reordering::kNatural ? "Natural"
-                                                                                       : "Colamd");
-                         });
+                         testing::orderingName);
 
 TEST(IncrementalSmoother, MarginalOfChainMatchesClosedForm) {
   // Prior sigma 0.1 on x0, exact odometry with sigma 0.2 at identity: Sigma1 = Sigma0 + Sigma01.

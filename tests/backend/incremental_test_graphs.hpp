@@ -1,10 +1,15 @@
 #pragma once
-// Small pose graphs shared by the incremental smoother tests.
+// Small pose graphs shared by the incremental smoother tests, and the name of an ordering for
+// the tests parameterized by it.
+#include <gtest/gtest.h>
+
 #include <memory>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "lcl/backend/factor_graph.hpp"
+#include "lcl/backend/incremental_smoother.hpp"
 #include "lcl/factors/between_factor.hpp"
 #include "lcl/factors/prior_factor.hpp"
 
@@ -63,6 +68,45 @@ inline TestGraph makeLoopGraph(int n, unsigned seed = 7) {
   const SE3 close = circlePose(n - 1, n).between(circlePose(0, n)) * perturb(0.02, 0.1);
   g.factors.push_back(std::make_shared<BetweenFactor>(Key(n - 1), Key(0), close, odo));
   return g;
+}
+
+/// A `rows` x `cols` grid of poses visited row by row: odometry between consecutive poses and
+/// a factor to the pose one row back, so the separators are about `cols` poses wide (like
+/// sphere2500's rings); a prior on x0; `initial` is chained noisy odometry.
+inline TestGraph makeGridGraph(int rows, int cols, unsigned seed = 3) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  auto truth = [cols](int i) {
+    return SE3(SO3::Exp(Vector3(0, 0, 0.05 * (i % cols))),
+               Vector3(i % cols, i / cols, 0.1 * std::sin(0.3 * i)));
+  };
+  auto measured = [&](int a, int b) {
+    Vector6 xi;
+    for (int e = 0; e < 6; ++e) xi[e] = noise(rng) * (e < 3 ? 0.01 : 0.05);
+    return truth(a).between(truth(b)) * SE3::Exp(xi);
+  };
+  const NoiseModel sigma =
+      NoiseModel::Diagonal((Vector6() << 0.01, 0.01, 0.01, 0.05, 0.05, 0.05).finished());
+  TestGraph g;
+  g.anchors.push_back(
+      std::make_shared<PriorFactor>(Key(0), truth(0), NoiseModel::Isotropic(6, 1e-3)));
+  g.initial.insert(Key(0), truth(0));
+  for (int i = 1; i < rows * cols; ++i) {
+    const SE3 odometry = measured(i - 1, i);
+    g.factors.push_back(std::make_shared<BetweenFactor>(Key(i - 1), Key(i), odometry, sigma));
+    g.initial.insert(Key(i), g.initial.at<SE3>(Key(i - 1)) * odometry);
+    if (i >= cols) {
+      g.factors.push_back(
+          std::make_shared<BetweenFactor>(Key(i - cols), Key(i), measured(i - cols, i), sigma));
+    }
+  }
+  return g;
+}
+
+/// "Natural" or "Colamd", for INSTANTIATE_TEST_SUITE_P.
+inline std::string orderingName(
+    const ::testing::TestParamInfo<IncrementalSmootherParams::Reordering>& info) {
+  return info.param == IncrementalSmootherParams::Reordering::kNatural ? "Natural" : "Colamd";
 }
 
 /// Largest tangent distance between the poses of two Values over the same keys.
