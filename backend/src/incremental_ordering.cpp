@@ -47,7 +47,13 @@ std::vector<int> constrainedOrdering(const std::vector<VarNode>& nodes, std::siz
 
 }  // namespace
 
-bool IncrementalSmoother::State::reorder() {
+bool IncrementalSmoother::State::reorderDue() const {
+  return params.reordering == IncrementalSmootherParams::Reordering::kConstrainedColamd &&
+         num_H_blocks > 0 && fill_at_last_order > 0 &&
+         fill() > params.fill_growth_for_reorder * fill_at_last_order;
+}
+
+bool IncrementalSmoother::State::reorder(const std::vector<RelinearizationMove>& moves) {
   if (nodes.size() < 2) return false;
   const auto recent = static_cast<std::size_t>(params.recent_variables_last);
   const std::vector<int> perm =
@@ -69,6 +75,11 @@ bool IncrementalSmoother::State::reorder() {
     node.theta = old.theta;
     node.factors = old.factors;
     for (int e = node.dim; e < 6; ++e) node.H_diag(e, e) = 1.0;
+  }
+  for (const RelinearizationMove& move : moves) {
+    VarNode& node = fresh[new_position[move.position]];
+    node.theta = retract(node.theta, move.delta.head(node.dim));
+    theta.update(node.key, node.theta);
   }
   std::vector<VarNode> old_nodes = std::exchange(nodes, std::move(fresh));
   std::vector<Vector6> old_delta = std::exchange(delta, std::move(fresh_delta));
@@ -93,6 +104,9 @@ bool IncrementalSmoother::State::reorder() {
     factor_positions = std::move(old_factor_positions);
     candidates = old_candidates;
     for (int p = 0; p < n; ++p) position[nodes[p].key] = p;
+    for (const RelinearizationMove& move : moves) {
+      theta.update(nodes[move.position].key, nodes[move.position].theta);
+    }
     num_H_blocks = old_H;
     num_L_blocks = old_L;
     for (int& slot : slot_of_row) slot = -1;

@@ -220,37 +220,45 @@ void removeFactor(IncrementalSmoother::State& s, FactorId id) {
   --s.num_active_factors;
 }
 
-/// Moves the linearization point of every candidate whose delta is still above the threshold.
-std::size_t relinearize(IncrementalSmoother::State& s) {
-  std::vector<int> moved;
+/// Whether update number `count` (from 1) relinearizes.
+bool relinearizationStep(const IncrementalSmoother::State& s, std::size_t count) {
+  return count % static_cast<std::size_t>(s.params.relinearize_skip) == 0;
+}
+
+/// The candidates whose delta is above the threshold, with that delta; clears the candidates.
+std::vector<RelinearizationMove> takeRelinearizationMoves(IncrementalSmoother::State& s) {
+  std::vector<RelinearizationMove> moves;
   for (int p : s.candidates) {
-    VarNode& node = s.mutableNode(p);
-    node.relinearize_candidate = false;
-    if (maxAbs(s.delta[p], node.dim) > s.params.relinearize_threshold) {
-      moved.push_back(p);
+    s.mutableNode(p).relinearize_candidate = false;
+    if (maxAbs(s.delta[p], s.nodes[p].dim) > s.params.relinearize_threshold) {
+      moves.push_back({p, s.delta[p]});
     }
   }
   s.candidates.clear();
-  if (moved.empty()) return 0;
+  return moves;
+}
+
+/// Moves the linearization points by `moves` and relinearizes the factors on them.
+void relinearize(IncrementalSmoother::State& s, const std::vector<RelinearizationMove>& moves) {
+  if (moves.empty()) return;
   s.factor_stamp.resize(s.factors.size(), 0);
   std::vector<FactorId> affected;
-  for (int p : moved) {
-    for (FactorId id : s.nodes[p].factors) {
+  for (const RelinearizationMove& move : moves) {
+    for (FactorId id : s.nodes[move.position].factors) {
       if (s.factor_stamp[id] == s.stamp) continue;
       s.factor_stamp[id] = s.stamp;
       affected.push_back(id);
     }
   }
   for (FactorId id : affected) s.accumulateFactor(id, -1.0);
-  for (int p : moved) {
-    VarNode& node = s.mutableNode(p);
-    node.theta = retract(node.theta, s.delta[p].head(node.dim));
-    s.journal.deltas.emplace_back(p, s.delta[p]);
-    s.delta[p].setZero();
+  for (const RelinearizationMove& move : moves) {
+    VarNode& node = s.mutableNode(move.position);
+    node.theta = retract(node.theta, move.delta.head(node.dim));
+    s.journal.deltas.emplace_back(move.position, s.delta[move.position]);
+    s.delta[move.position].setZero();
     s.theta.update(node.key, node.theta);
   }
   for (FactorId id : affected) s.accumulateFactor(id, +1.0);
-  return moved.size();
 }
 
 /// Whether this update's new factors go into L by rank updates (`possible`: no factor removed,
@@ -316,8 +324,10 @@ UpdateResult IncrementalSmoother::update(const std::vector<FactorPtr>& new_facto
   try {
     addVariables(s, new_values);
     for (FactorId id : factors_to_remove) removeFactor(s, id);
-    if (++s.update_count % static_cast<std::size_t>(s.params.relinearize_skip) == 0) {
-      result.variables_relinearized = relinearize(s);
+    if (relinearizationStep(s, ++s.update_count)) {
+      const std::vector<RelinearizationMove> moves = takeRelinearizationMoves(s);
+      relinearize(s, moves);
+      result.variables_relinearized = moves.size();
     }
     s.rank_mode = chooseRankUpdates(
         s, new_factors, factors_to_remove.empty() && result.variables_relinearized == 0);
@@ -341,12 +351,20 @@ UpdateResult IncrementalSmoother::update(const std::vector<FactorPtr>& new_facto
   result.variables_reeliminated = changed.size();
   result.variables_rank_updated = s.rank_updated_columns;
   s.backSubstitute(changed, false);
-  if (s.params.reordering == IncrementalSmootherParams::Reordering::kConstrainedColamd &&
-      s.num_H_blocks > 0) {
-    const double fill = static_cast<double>(s.num_L_blocks) / static_cast<double>(s.num_H_blocks);
-    if (s.fill_at_last_order == 0) s.fill_at_last_order = fill;
-    if (fill > s.params.fill_growth_for_reorder * s.fill_at_last_order) {
-      result.reordered = s.reorder();
+  if (s.fill_at_last_order == 0 && s.num_H_blocks > 0) s.fill_at_last_order = s.fill();
+  // A due reorder waits for the update before a relinearization step and makes that step's
+  // moves itself: it rebuilds every column anyway, and the moves would recompute their paths.
+  const std::size_t next = s.update_count + 1;
+  if (s.reorderDue() && relinearizationStep(s, next)) {
+    const std::vector<RelinearizationMove> moves = takeRelinearizationMoves(s);
+    result.reordered = s.reorder(moves);
+    if (result.reordered) {
+      result.variables_relinearized += moves.size();
+    } else {
+      for (const RelinearizationMove& move : moves) {  // left to the step itself
+        s.nodes[move.position].relinearize_candidate = true;
+        s.candidates.push_back(move.position);
+      }
     }
   }
   result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -41,6 +41,12 @@ struct VarNode {
   bool relinearize_candidate = false;
 };
 
+/// A linearization point to move: theta at `position` becomes theta ⊕ delta.
+struct RelinearizationMove {
+  int position = 0;
+  Vector6 delta;
+};
+
 struct FactorSlot {
   FactorPtr factor;         // null once removed
   std::uint32_t begin = 0;  // into State::factor_positions
@@ -140,9 +146,17 @@ struct IncrementalSmoother::State {
   /// Recomputes delta from the root down, starting from `start` and spreading below while the
   /// change exceeds the wildfire threshold (`full`: every position).
   void backSubstitute(const std::vector<int>& start, bool full);
-  /// Recomputes a fill-reducing ordering with the newest variable last and rebuilds the factor.
-  /// Returns false (state unchanged) if the rebuilt factor would be singular.
-  bool reorder();
+  /// Blocks of L per block of H.
+  double fill() const {
+    return static_cast<double>(num_L_blocks) / static_cast<double>(num_H_blocks);
+  }
+  /// Whether the ordering is due: constrained reordering chosen and the fill grown by
+  /// `fill_growth_for_reorder` since the last ordering.
+  bool reorderDue() const;
+  /// Recomputes a fill-reducing ordering with the newest variables last and rebuilds the factor,
+  /// after moving the linearization points by `moves`. Returns false (state unchanged, the
+  /// moves not made) if the rebuilt factor would be singular.
+  bool reorder(const std::vector<RelinearizationMove>& moves);
   /// Throws IndeterminantSystem for the column at `j`.
   [[noreturn]] void throwIndeterminant(int j) const;
 };

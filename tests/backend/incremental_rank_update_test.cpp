@@ -12,6 +12,7 @@
 namespace lcl::backend {
 namespace {
 
+using testing::factorsEndingAt;
 using testing::makeLoopGraph;
 using testing::maxPoseDifference;
 using Insertion = IncrementalSmootherParams::FactorInsertion;
@@ -25,17 +26,6 @@ IncrementalSmootherParams paramsFor(Insertion insertion, Reordering reordering) 
   params.wildfire_threshold = 0;
   params.fill_growth_for_reorder = 1.05;
   return params;
-}
-
-/// The factors of `all` whose newest key is `i`, in order.
-std::vector<FactorPtr> factorsEndingAt(const std::vector<FactorPtr>& all, int i) {
-  std::vector<FactorPtr> out;
-  for (const FactorPtr& f : all) {
-    int newest = 0;
-    for (Key key : f->keys()) newest = std::max(newest, static_cast<int>(key.index()));
-    if (newest == i) out.push_back(f);
-  }
-  return out;
 }
 
 double maxCovarianceDifference(const IncrementalSmoother& a, const IncrementalSmoother& b,

@@ -108,6 +108,38 @@ INSTANTIATE_TEST_SUITE_P(Orderings, IncrementalOrdering,
                          ::testing::Values(Reordering::kNatural, Reordering::kConstrainedColamd),
                          testing::orderingName);
 
+TEST(IncrementalSmoother, ReorderWaitsForARelinearizationStepAndMakesItsMoves) {
+  const int n = 90, skip = 5;
+  const auto g = makeLoopGraph(n, 5);
+  IncrementalSmootherParams params = tightParams(Reordering::kConstrainedColamd);
+  params.relinearize_threshold = 1e-3;
+  params.relinearize_skip = skip;
+  IncrementalSmoother reordering(params);
+  params.reordering = Reordering::kNatural;
+  IncrementalSmoother natural(params);
+  int reorders = 0, reorders_relinearizing = 0;
+  for (int i = 0; i < n; ++i) {
+    std::vector<FactorPtr> factors = testing::factorsEndingAt(g.factors, i);
+    if (i == 0) factors.insert(factors.begin(), g.anchors.begin(), g.anchors.end());
+    Values values;
+    values.insert(Key(i), g.initial.at<SE3>(Key(i)));
+    const UpdateResult a = reordering.update(factors, values);
+    natural.update(factors, values);
+    if (!a.reordered) continue;
+    ++reorders;
+    if (a.variables_relinearized > 0) ++reorders_relinearizing;
+    EXPECT_EQ((i + 2) % skip, 0) << "update " << i + 1 << " of a relinearization step";
+  }
+  EXPECT_GE(reorders, 3);
+  EXPECT_GE(reorders_relinearizing, 2);
+  for (int k = 0; k < 4 * skip; ++k) {
+    reordering.update({}, Values());
+    natural.update({}, Values());
+  }
+  EXPECT_LT(maxPoseDifference(reordering.estimate(), natural.estimate()), 1e-8);
+  EXPECT_NEAR(reordering.error(), natural.error(), 1e-9 * natural.error());
+}
+
 TEST(IncrementalSmoother, MarginalOfChainMatchesClosedForm) {
   // Prior sigma 0.1 on x0, exact odometry with sigma 0.2 at identity: Sigma1 = Sigma0 + Sigma01.
   IncrementalSmoother smoother;

@@ -3,6 +3,7 @@
 // the tests parameterized by it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <memory>
 #include <random>
 #include <string>
@@ -101,6 +102,17 @@ inline TestGraph makeGridGraph(int rows, int cols, unsigned seed = 3) {
     }
   }
   return g;
+}
+
+/// The factors of `all` whose newest key is `i`, in order.
+inline std::vector<FactorPtr> factorsEndingAt(const std::vector<FactorPtr>& all, int i) {
+  std::vector<FactorPtr> out;
+  for (const FactorPtr& f : all) {
+    int newest = 0;
+    for (Key key : f->keys()) newest = std::max(newest, static_cast<int>(key.index()));
+    if (newest == i) out.push_back(f);
+  }
+  return out;
 }
 
 /// "Natural" or "Colamd", for INSTANTIATE_TEST_SUITE_P.

@@ -64,8 +64,9 @@ struct IncrementalSmootherParams {
   /// Ordering of the variables in the factorization.
   enum class Reordering {
     /// Constrained minimum degree (SuiteSparse CSYMAMD) with the `recent_variables_last`
-    /// newest variables forced last, recomputed (and the factor rebuilt) when the fill grows
-    /// by `fill_growth_for_reorder`.
+    /// newest variables forced last, recomputed (and the factor rebuilt) when the fill has grown
+    /// by `fill_growth_for_reorder`, at the end of the update before the next relinearization
+    /// step; the rebuild makes that step's moves of the linearization point first.
     kConstrainedColamd,
     /// Insertion order, never changed: newest last. Optimal for chains with few loops.
     kNatural,
