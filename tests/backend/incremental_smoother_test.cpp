@@ -108,6 +108,31 @@ INSTANTIATE_TEST_SUITE_P(Orderings, IncrementalOrdering,
                          ::testing::Values(Reordering::kNatural, Reordering::kConstrainedColamd),
                          testing::orderingName);
 
+TEST(IncrementalSmoother, ReorderAfterARemovedLoopClosureEqualsBatchWithoutIt) {
+  // A wrong loop closure, removed, then reorders: the optimum is the one without it.
+  const int n = 70;
+  const auto g = makeLoopGraph(n, 9);
+  const FactorPtr wrong =
+      std::make_shared<BetweenFactor>(Key(5), Key(35), SE3(), NoiseModel::Isotropic(6, 0.2));
+  IncrementalSmoother smoother(tightParams(Reordering::kConstrainedColamd));
+  FactorId wrong_id = 0;
+  int reorders_after_removal = 0;
+  for (int i = 0; i < n; ++i) {
+    std::vector<FactorPtr> factors = testing::factorsEndingAt(g.factors, i);
+    if (i == 0) factors.insert(factors.begin(), g.anchors.begin(), g.anchors.end());
+    if (i == 35) factors.push_back(wrong);
+    Values values;
+    values.insert(Key(i), g.initial.at<SE3>(Key(i)));
+    const UpdateResult result = smoother.update(
+        factors, values, i == 45 ? std::vector<FactorId>{wrong_id} : std::vector<FactorId>{});
+    if (i == 35) wrong_id = result.new_factor_ids.back();
+    if (i >= 45 && result.reordered) ++reorders_after_removal;
+  }
+  EXPECT_GE(reorders_after_removal, 1);
+  converge(smoother);
+  EXPECT_LT(maxPoseDifference(smoother.estimate(), batchOptimum(g.all(), g.initial)), 1e-6);
+}
+
 TEST(IncrementalSmoother, ReorderWaitsForARelinearizationStepAndMakesItsMoves) {
   const int n = 90, skip = 5;
   const auto g = makeLoopGraph(n, 5);
