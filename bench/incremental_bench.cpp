@@ -2,7 +2,7 @@
 // batch LM optimum, and a long synthetic chain (odometry every frame, a prior every 10 frames,
 // a loop closure every 1000 frames). Prints markdown tables.
 //
-//   incremental_bench [--data DIR] [--chain N] [--skip-g2o] [--natural] [--skip K]
+//   incremental_bench [--data DIR] [--chain N (0: none)] [--skip-g2o] [--natural] [--skip K]
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
@@ -71,13 +71,7 @@ void chain(int n) {
   const NoiseModel prior =
       NoiseModel::Diagonal((Vector6() << 0.05, 0.05, 0.05, 1, 1, 1).finished());
   const SE3 step(SO3::Exp(Vector3(0, 0, 0.01)), Vector3(1, 0, 0));
-  auto truth = [&](int i) {
-    SE3 T;
-    // Closed form would be nicer; a power by squaring keeps it exact enough.
-    const SE3 big = SE3::Exp(step.Log() * static_cast<double>(i));
-    T = big;
-    return T;
-  };
+  auto truth = [&](int i) { return SE3::Exp(step.Log() * static_cast<double>(i)); };
   IncrementalSmoother smoother(g_params);
   std::vector<double> ms;
   ms.reserve(n);
@@ -141,6 +135,11 @@ int main(int argc, char** argv) {
       replayG2o(data + "/posegraph/" + name + ".g2o", name);
     }
   }
+  if (n < 0) {
+    std::fprintf(stderr, "incremental_bench: --chain must be >= 0 (0: no chain), got %d\n", n);
+    return 2;
+  }
+  if (n == 0) return 0;
   std::printf(
       "\n| chain poses | total (s) | update p50 (ms) | p99 (ms) | p50 first / last 10 %% (ms) | "
       "max (ms) | L blocks / pose | RSS bytes / pose |\n");
