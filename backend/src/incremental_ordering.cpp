@@ -98,7 +98,10 @@ bool IncrementalSmoother::State::reorder(const std::vector<RelinearizationMove>&
     }
     for (int p = 0; p < n; ++p) addSeed(p);
     refactor();
-  } catch (const Error&) {
+  } catch (...) {
+    // Also what a user factor's linearize() may throw: this runs after the update's undo log
+    // has closed, so the state goes back here and the moves are left to the step, which
+    // throws again under the log.
     nodes = std::move(old_nodes);
     delta = std::move(old_delta);
     factor_positions = std::move(old_factor_positions);

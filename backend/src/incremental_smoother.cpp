@@ -317,6 +317,7 @@ UpdateResult IncrementalSmoother::update(const std::vector<FactorPtr>& new_facto
   State& s = *state_;
   validateUpdate(s, new_factors, new_values, factors_to_remove);
   UpdateResult result;
+  std::vector<int> moved;  // positions whose linearization point moved, before any reorder
   ++s.stamp;
   s.seeds.clear();
   s.rank_updated_columns = 0;
@@ -327,10 +328,9 @@ UpdateResult IncrementalSmoother::update(const std::vector<FactorPtr>& new_facto
     if (relinearizationStep(s, ++s.update_count)) {
       const std::vector<RelinearizationMove> moves = takeRelinearizationMoves(s);
       relinearize(s, moves);
-      result.variables_relinearized = moves.size();
+      for (const RelinearizationMove& move : moves) moved.push_back(move.position);
     }
-    s.rank_mode = chooseRankUpdates(
-        s, new_factors, factors_to_remove.empty() && result.variables_relinearized == 0);
+    s.rank_mode = chooseRankUpdates(s, new_factors, factors_to_remove.empty() && moved.empty());
     for (const FactorPtr& factor : new_factors) {
       result.new_factor_ids.push_back(addFactor(s, factor));
     }
@@ -359,7 +359,10 @@ UpdateResult IncrementalSmoother::update(const std::vector<FactorPtr>& new_facto
     const std::vector<RelinearizationMove> moves = takeRelinearizationMoves(s);
     result.reordered = s.reorder(moves);
     if (result.reordered) {
-      result.variables_relinearized += moves.size();
+      // With a step in this update too, a variable may have moved twice: counted once.
+      for (const RelinearizationMove& move : moves) moved.push_back(move.position);
+      std::sort(moved.begin(), moved.end());
+      moved.erase(std::unique(moved.begin(), moved.end()), moved.end());
     } else {
       for (const RelinearizationMove& move : moves) {  // left to the step itself
         s.nodes[move.position].relinearize_candidate = true;
@@ -367,6 +370,7 @@ UpdateResult IncrementalSmoother::update(const std::vector<FactorPtr>& new_facto
       }
     }
   }
+  result.variables_relinearized = moved.size();
   result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }

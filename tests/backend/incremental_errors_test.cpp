@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <memory>
+#include <stdexcept>
 
 #include "incremental_test_graphs.hpp"
 #include "lcl/backend/incremental_smoother.hpp"
@@ -104,6 +106,56 @@ TEST_F(BadUpdate, RemovingTheAnchorIsIndeterminant) {
   // Factor 0 is the prior on x0: without it the graph has a gauge freedom.
   EXPECT_THROW(smoother_.update({}, Values(), {0}), IndeterminantSystem);
   expectUnchangedAndUsable();
+}
+
+/// A prior whose linearize() throws a non-lcl exception away from its first value (a user
+/// factor calling a library that throws).
+class FragilePrior final : public Factor {
+ public:
+  FragilePrior(Key key, const SE3& at)
+      : Factor({key}),
+        prior_(std::make_shared<PriorFactor>(key, at, NoiseModel::Isotropic(6, 1.0))),
+        at_(at) {}
+  int dim() const override { return 6; }
+  double error(const Values& values) const override { return prior_->error(values); }
+  void linearize(const Values& values, LinearizedFactor& out) const override {
+    if (!values.at<SE3>(keys()[0]).isApprox(at_, 1e-12)) throw std::domain_error("fragile");
+    prior_->linearize(values, out);
+  }
+
+ private:
+  FactorPtr prior_;
+  SE3 at_;
+};
+
+TEST(IncrementalSmoother, ForeignExceptionInAReorderLeavesItToTheStep) {
+  // The reorder that the loop closure makes due would move x20 before the next step: the
+  // fragile factor throws there, after the update's undo log closed. The reorder must give up
+  // cleanly, and the step must then throw under the log and leave everything as it was.
+  const auto g = testing::makeLoopGraph(40, 3);
+  IncrementalSmootherParams params;
+  params.relinearize_threshold = 1e-9;
+  params.relinearize_skip = 3;
+  params.fill_growth_for_reorder = 1.05;
+  IncrementalSmoother smoother(params);
+  std::vector<FactorPtr> first = g.anchors;
+  first.insert(first.end(), g.factors.begin(), g.factors.end() - 1);
+  first.push_back(std::make_shared<FragilePrior>(Key(20), g.initial.at<SE3>(Key(20))));
+  smoother.update(first, g.initial);
+  const UpdateResult closing = smoother.update({g.factors.back()}, Values());
+  EXPECT_FALSE(closing.reordered);
+  EXPECT_EQ(closing.variables_relinearized, 0u);
+  const std::size_t factors = smoother.numFactors();
+  const std::size_t blocks = smoother.numFactorBlocks();
+  const Values before = smoother.estimate();
+  const MatrixX covariance = smoother.marginalCovariance(Key(39));
+  EXPECT_THROW(smoother.update({}, Values()), std::domain_error);
+  EXPECT_EQ(smoother.numFactors(), factors);
+  EXPECT_EQ(smoother.numFactorBlocks(), blocks);
+  for (Key key : before.keys()) {
+    ASSERT_TRUE(smoother.estimate<SE3>(key).isApprox(before.at<SE3>(key), 0.0)) << key;
+  }
+  EXPECT_EQ(smoother.marginalCovariance(Key(39)), covariance);
 }
 
 TEST(IncrementalSmoother, EstimateOfUnknownKeyOrWrongType) {

@@ -165,6 +165,20 @@ TEST(IncrementalSmoother, ReorderWaitsForARelinearizationStepAndMakesItsMoves) {
   EXPECT_NEAR(reordering.error(), natural.error(), 1e-9 * natural.error());
 }
 
+TEST(IncrementalSmoother, VariablesRelinearizedCountsEachVariableOnce) {
+  // Relinearizing every update, the closure's update moves its candidates, and the reorder it
+  // makes due moves the next step's candidates: some variables twice, counted once.
+  const auto g = makeLoopGraph(40, 3);
+  IncrementalSmoother smoother(tightParams(Reordering::kConstrainedColamd));
+  std::vector<FactorPtr> first = g.anchors;
+  first.insert(first.end(), g.factors.begin(), g.factors.end() - 1);
+  smoother.update(first, g.initial);
+  const UpdateResult closing = smoother.update({g.factors.back()}, Values());
+  EXPECT_TRUE(closing.reordered);
+  EXPECT_GT(closing.variables_relinearized, 0u);
+  EXPECT_LE(closing.variables_relinearized, smoother.numVariables());
+}
+
 TEST(IncrementalSmoother, MarginalOfChainMatchesClosedForm) {
   // Prior sigma 0.1 on x0, exact odometry with sigma 0.2 at identity: Sigma1 = Sigma0 + Sigma01.
   IncrementalSmoother smoother;
