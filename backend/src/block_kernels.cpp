@@ -9,6 +9,51 @@
 
 namespace lcl::backend::kernels {
 
+// Householder QR of Z = [L_jj^T; W_j^T]: the top of Z is upper triangular and stays so, so the
+// reflector of column k has its nonzeros in rows k and 6..11 only (LAPACK's dlarfg convention,
+// its first entry 1).
+void columnTransform(const Matrix6& L_jj, const Matrix6& W_j, Matrix6& L_new, Matrix12& Q) {
+  Matrix6 R = L_jj.transpose();  // rows 0..5 of Z
+  Matrix6 B = W_j.transpose();   // rows 6..11 of Z
+  Matrix6 V;                     // column k: rows 6..11 of reflector k
+  Vector6 tau;
+  for (int k = 0; k < 6; ++k) {
+    const double alpha = R(k, k);
+    const double sigma = B.col(k).squaredNorm();
+    if (sigma == 0) {
+      tau[k] = 0;
+      V.col(k).setZero();
+      continue;
+    }
+    const double norm = std::sqrt(alpha * alpha + sigma);
+    const double beta = alpha > 0 ? -norm : norm;
+    tau[k] = (beta - alpha) / beta;
+    V.col(k) = B.col(k) / (alpha - beta);
+    R(k, k) = beta;
+    B.col(k).setZero();
+    for (int c = k + 1; c < 6; ++c) {
+      const double w = tau[k] * (R(k, c) + V.col(k).dot(B.col(c)));
+      R(k, c) -= w;
+      B.col(c) -= w * V.col(k);
+    }
+  }
+  // Q = P_0 P_1 ... P_5, each P_k = I - tau_k v_k v_k^T applied from the right.
+  Q.setIdentity();
+  for (int k = 0; k < 6; ++k) {
+    if (tau[k] == 0) continue;
+    const Eigen::Matrix<double, 12, 1> w = tau[k] * (Q.col(k) + Q.rightCols<6>() * V.col(k));
+    Q.col(k) -= w;
+    Q.rightCols<6>().noalias() -= w * V.col(k).transpose();
+  }
+  L_new = R.transpose();
+  for (int e = 0; e < 6; ++e) {
+    if (L_new(e, e) < 0) {
+      L_new.col(e) = -L_new.col(e);
+      Q.col(e) = -Q.col(e);
+    }
+  }
+}
+
 void rotatePairGeneric(const Matrix6* A, const Matrix6* B, const Matrix12& Q, Matrix6& A_out,
                        Matrix6& B_out) {
   Eigen::Matrix<double, 6, 12> X = Eigen::Matrix<double, 6, 12>::Zero();

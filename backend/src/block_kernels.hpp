@@ -51,6 +51,11 @@ inline void rotatePair(const Matrix6* A, const Matrix6* B, const Matrix12& Q, Ma
   }
 }
 
+/// Orthogonal Q with [L_jj W_j] Q = [L_new 0] (6x12 times 12x12), L_new lower triangular with a
+/// positive diagonal, so L_new L_new^T = L_jj L_jj^T + W_j W_j^T: the rank update's transform of
+/// one column, for L_jj lower triangular.
+void columnTransform(const Matrix6& L_jj, const Matrix6& W_j, Matrix6& L_new, Matrix12& Q);
+
 /// r -= sum over q < count of blocks[q]^T x[rows[q]].
 void subtractTransposedGatherGeneric(const Matrix6* blocks, const int* rows, std::size_t count,
                                      const Vector6* x, Vector6& r);

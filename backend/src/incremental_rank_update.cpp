@@ -3,7 +3,6 @@
 // per variable, the residual padded to 6 columns), column by column up the elimination tree
 // with one orthogonal transform per column; y = L^-1 b rides along as the augmented row.
 // Derivation in docs/math/incremental_smoother.md ("Rank updates").
-#include <Eigen/QR>
 #include <algorithm>
 #include <numeric>
 
@@ -14,24 +13,7 @@ namespace lcl::backend {
 namespace {
 
 using kernels::Matrix12;
-using Matrix12x6 = Eigen::Matrix<double, 12, 6>;
 using RowVector12 = Eigen::Matrix<double, 1, 12>;
-
-/// Orthogonal Q with [L_jj W_j] Q = [L'_jj 0], L'_jj lower triangular with a positive diagonal.
-void columnTransform(const Matrix6& L_jj, const Matrix6& W_j, Matrix6& L_new, Matrix12& Q) {
-  Matrix12x6 Z_transposed;
-  Z_transposed.topRows<6>() = L_jj.transpose();
-  Z_transposed.bottomRows<6>() = W_j.transpose();
-  const Eigen::HouseholderQR<Matrix12x6> qr(Z_transposed);
-  Q = qr.householderQ();
-  L_new = qr.matrixQR().topRows<6>().triangularView<Eigen::Upper>().transpose();
-  for (int e = 0; e < 6; ++e) {
-    if (L_new(e, e) < 0) {
-      L_new.col(e) = -L_new.col(e);
-      Q.col(e) = -Q.col(e);
-    }
-  }
-}
 
 }  // namespace
 
@@ -91,7 +73,7 @@ bool IncrementalSmoother::State::rankUpdate(const int* pos, std::uint32_t count)
     const std::vector<int>& W_rows = *rows_of_W;
     const int j = W_rows.front();
     const VarNode& nj = nodes[j];
-    columnTransform(nj.L_diag, w_blocks.front(), L_new, Q);
+    kernels::columnTransform(nj.L_diag, w_blocks.front(), L_new, Q);
     // Rows of the new column: the old ones merged with those of W below j (fill).
     merged_rows.clear();
     merged_L.clear();

@@ -2,6 +2,7 @@
 // unit and large entries; the dispatchers compute the same.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 #include <utility>
 #include <vector>
@@ -68,6 +69,34 @@ TEST(BlockKernels, Avx2GatherMatchesEigen) {
     subtractTransposedGatherGeneric(blocks.data(), rows.data(), rows.size(), x.data(), expected);
     subtractTransposedGatherAvx2(blocks.data(), rows.data(), rows.size(), x.data(), actual);
     EXPECT_LE((actual - expected).cwiseAbs().maxCoeff(), 1e-14 * 30 * scale * scale);
+  }
+}
+
+TEST(BlockKernels, ColumnTransformIsOrthogonalAndTriangularizes) {
+  std::mt19937 rng(5);
+  for (double scale : {1e-3, 1.0, 1e3}) {
+    for (int trial = 0; trial < 50; ++trial) {
+      Matrix6 L_jj = randomBlock(rng, scale).triangularView<Eigen::Lower>();
+      for (int e = 0; e < 6; ++e) L_jj(e, e) = std::abs(L_jj(e, e)) + 0.1 * scale;
+      // Some W with zero columns (a residual shorter than 6 is padded with them).
+      Matrix6 W_j = randomBlock(rng, scale);
+      if (trial % 5 == 0) W_j.rightCols<2>().setZero();
+      if (trial % 7 == 0) W_j.setZero();
+      Matrix6 L_new;
+      Matrix12 Q;
+      columnTransform(L_jj, W_j, L_new, Q);
+      EXPECT_LE((Q.transpose() * Q - Matrix12::Identity()).cwiseAbs().maxCoeff(), 1e-14);
+      Eigen::Matrix<double, 6, 12> Z;
+      Z << L_jj, W_j;
+      const Eigen::Matrix<double, 6, 12> ZQ = Z * Q;
+      EXPECT_LE(ZQ.rightCols<6>().cwiseAbs().maxCoeff(), 1e-14 * 6 * scale) << scale;
+      EXPECT_LE((ZQ.leftCols<6>() - L_new).cwiseAbs().maxCoeff(), 1e-14 * 6 * scale) << scale;
+      EXPECT_EQ(Matrix6(L_new.triangularView<Eigen::StrictlyUpper>()), Matrix6::Zero());
+      EXPECT_GT(L_new.diagonal().minCoeff(), 0.0);
+      const Matrix6 expected = L_jj * L_jj.transpose() + W_j * W_j.transpose();
+      EXPECT_LE((L_new * L_new.transpose() - expected).cwiseAbs().maxCoeff(),
+                1e-13 * expected.cwiseAbs().maxCoeff());
+    }
   }
 }
 
