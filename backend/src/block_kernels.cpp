@@ -97,28 +97,41 @@ __attribute__((target("avx2,fma"))) void subtractAvx2(const double* A, const dou
   }
 }
 
-// Output column c of [A B] Q: rows 0-3 and 4-5 as in subtractAvx2.
-template <bool kHasA, bool kHasB>
-__attribute__((target("avx2,fma"))) void rotateAvx2(const double* A, const double* B,
-                                                    const double* Q, double* A_out, double* B_out) {
-  for (int c = 0; c < 12; ++c) {
-    __m256d top = _mm256_setzero_pd();
-    __m128d bottom = _mm_setzero_pd();
-    const double* q = Q + 12 * c;
-    for (int m = 0; m < 6; ++m) {
-      if (kHasA) {
-        top = _mm256_fmadd_pd(_mm256_loadu_pd(A + 6 * m), _mm256_set1_pd(q[m]), top);
-        bottom = _mm_fmadd_pd(_mm_loadu_pd(A + 6 * m + 4), _mm_set1_pd(q[m]), bottom);
-      }
-      if (kHasB) {
-        top = _mm256_fmadd_pd(_mm256_loadu_pd(B + 6 * m), _mm256_set1_pd(q[6 + m]), top);
-        bottom = _mm_fmadd_pd(_mm_loadu_pd(B + 6 * m + 4), _mm_set1_pd(q[6 + m]), bottom);
-      }
-    }
-    double* out = c < 6 ? A_out + 6 * c : B_out + 6 * (c - 6);
-    _mm256_storeu_pd(out, top);
-    _mm_storeu_pd(out + 4, bottom);
+// Adds (kAccumulate) or writes M Q(rows, c) for every output column c, with M's six columns held
+// in registers as in subtractAvx2 and one broadcast per entry of Q.
+template <bool kAccumulate>
+__attribute__((target("avx2,fma"))) void rotateHalf(const double* M, const double* Q_rows,
+                                                    double* const* out) {
+  __m256d m_top[6];
+  __m128d m_bottom[6];
+  for (int k = 0; k < 6; ++k) {
+    m_top[k] = _mm256_loadu_pd(M + 6 * k);
+    m_bottom[k] = _mm_loadu_pd(M + 6 * k + 4);
   }
+  for (int c = 0; c < 12; ++c) {
+    __m256d top = kAccumulate ? _mm256_loadu_pd(out[c]) : _mm256_setzero_pd();
+    __m128d bottom = kAccumulate ? _mm_loadu_pd(out[c] + 4) : _mm_setzero_pd();
+    const double* q = Q_rows + 12 * c;
+    for (int k = 0; k < 6; ++k) {
+      const __m256d b = _mm256_broadcast_sd(q + k);
+      top = _mm256_fmadd_pd(m_top[k], b, top);
+      bottom = _mm_fmadd_pd(m_bottom[k], _mm256_castpd256_pd128(b), bottom);
+    }
+    _mm256_storeu_pd(out[c], top);
+    _mm_storeu_pd(out[c] + 4, bottom);
+  }
+}
+
+// [A_out B_out] = A Q(0..5, :) + B Q(6..11, :), A's and then B's columns in registers.
+template <bool kHasA, bool kHasB>
+void rotateAvx2(const double* A, const double* B, const double* Q, double* A_out, double* B_out) {
+  double* out[12];
+  for (int c = 0; c < 6; ++c) {
+    out[c] = A_out + 6 * c;
+    out[6 + c] = B_out + 6 * c;
+  }
+  if (kHasA) rotateHalf<false>(A, Q, out);
+  if (kHasB) rotateHalf<kHasA>(B, Q + 6, out);
 }
 
 // r_c -= sum_q dot(column c of block q, x_q): elementwise products summed per column, one
