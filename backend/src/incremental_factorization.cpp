@@ -40,7 +40,7 @@ VarNode& IncrementalSmoother::State::mutableNode(int j) {
     const std::size_t t = journal.touched.size();
     journal.touched.push_back(j);
     if (journal.saved.size() <= t) journal.saved.emplace_back();
-    journal.saved[t] = nodes[j];
+    journal.saved[t].save(nodes[j]);
   }
   return nodes[j];
 }

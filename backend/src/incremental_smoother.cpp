@@ -154,7 +154,7 @@ void rollback(IncrementalSmoother::State& s) {
   Journal& j = s.journal;
   for (std::size_t t = 0; t < j.touched.size(); ++t) {
     const int p = j.touched[t];
-    s.nodes[p] = j.saved[t];
+    j.saved[t].restore(s.nodes[p]);
     s.theta.update(s.nodes[p].key, s.nodes[p].theta);
   }
   for (std::size_t t = 0; t < j.num_columns; ++t) {

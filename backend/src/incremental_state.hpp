@@ -53,6 +53,40 @@ struct FactorSlot {
   std::uint32_t count = 0;
 };
 
+/// The parts of a node other than its column of L (and y), as before an update: what
+/// mutableNode() changes. The column is journaled apart, by installColumn().
+struct SavedNode {
+  Value theta;
+  Vector6 b;
+  Matrix6 H_diag;
+  std::vector<int> H_rows;
+  std::vector<Matrix6> H_blocks;
+  std::vector<int> row_struct;
+  std::vector<FactorId> factors;
+  bool relinearize_candidate = false;
+
+  void save(const VarNode& node) {
+    theta = node.theta;
+    b = node.b;
+    H_diag = node.H_diag;
+    H_rows = node.H_rows;
+    H_blocks = node.H_blocks;
+    row_struct = node.row_struct;
+    factors = node.factors;
+    relinearize_candidate = node.relinearize_candidate;
+  }
+  void restore(VarNode& node) const {
+    node.theta = theta;
+    node.b = b;
+    node.H_diag = H_diag;
+    node.H_rows = H_rows;
+    node.H_blocks = H_blocks;
+    node.row_struct = row_struct;
+    node.factors = factors;
+    node.relinearize_candidate = relinearize_candidate;
+  }
+};
+
 /// The factor data of one column (L, its diagonal inverse, y), as before an update.
 struct SavedColumn {
   int position = 0;
@@ -63,12 +97,13 @@ struct SavedColumn {
   std::vector<Matrix6> L_blocks;
 };
 
-/// Undo log of one update: copies of every pre-existing node before its first change, and of
-/// the factor data of every pre-existing column before it is first rewritten (kept apart:
-/// rewriting a column is the common change and its vectors are swapped in, not copied).
+/// Undo log of one update: copies of every pre-existing node but its column before its first
+/// change, and of the factor data of every pre-existing column before it is first rewritten
+/// (kept apart: rewriting a column is the common change and its vectors are swapped in, not
+/// copied).
 struct Journal {
   std::vector<int> touched;
-  std::vector<VarNode> saved;  // capacity reused between updates
+  std::vector<SavedNode> saved;  // capacity reused between updates
   std::vector<SavedColumn> columns;
   std::size_t num_columns = 0;
   std::size_t num_nodes = 0;
