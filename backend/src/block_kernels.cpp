@@ -74,10 +74,11 @@ bool hasAvx2Fma() { return __builtin_cpu_supports("avx2") && __builtin_cpu_suppo
 
 namespace {
 
-// Column c of C loses the sum over k of column k of A times B(c, k): A stays in registers
-// (rows 0-3 of each column in a 256-bit register, rows 4-5 in a 128-bit one, 12 of the 16),
-// C streams through once. Raw pointers only: no Eigen code is compiled for AVX2.
-__attribute__((target("avx2,fma"))) void subtractAvx2(const double* A, const double* B, double* C) {
+// Column c of C loses (kSubtract) or is the sum over k of column k of A times B(c, k): A stays
+// in registers (rows 0-3 of each column in a 256-bit register, rows 4-5 in a 128-bit one, 12 of
+// the 16), C streams through once. Raw pointers only: no Eigen code is compiled for AVX2.
+template <bool kSubtract>
+__attribute__((target("avx2,fma"))) void productAvx2(const double* A, const double* B, double* C) {
   __m256d a_top[6];
   __m128d a_bottom[6];
   for (int k = 0; k < 6; ++k) {
@@ -85,12 +86,17 @@ __attribute__((target("avx2,fma"))) void subtractAvx2(const double* A, const dou
     a_bottom[k] = _mm_loadu_pd(A + 6 * k + 4);
   }
   for (int c = 0; c < 6; ++c) {
-    __m256d top = _mm256_loadu_pd(C + 6 * c);
-    __m128d bottom = _mm_loadu_pd(C + 6 * c + 4);
+    __m256d top = kSubtract ? _mm256_loadu_pd(C + 6 * c) : _mm256_setzero_pd();
+    __m128d bottom = kSubtract ? _mm_loadu_pd(C + 6 * c + 4) : _mm_setzero_pd();
     for (int k = 0; k < 6; ++k) {
       const __m256d b = _mm256_broadcast_sd(B + c + 6 * k);
-      top = _mm256_fnmadd_pd(a_top[k], b, top);
-      bottom = _mm_fnmadd_pd(a_bottom[k], _mm256_castpd256_pd128(b), bottom);
+      if (kSubtract) {
+        top = _mm256_fnmadd_pd(a_top[k], b, top);
+        bottom = _mm_fnmadd_pd(a_bottom[k], _mm256_castpd256_pd128(b), bottom);
+      } else {
+        top = _mm256_fmadd_pd(a_top[k], b, top);
+        bottom = _mm_fmadd_pd(a_bottom[k], _mm256_castpd256_pd128(b), bottom);
+      }
     }
     _mm256_storeu_pd(C + 6 * c, top);
     _mm_storeu_pd(C + 6 * c + 4, bottom);
@@ -98,7 +104,7 @@ __attribute__((target("avx2,fma"))) void subtractAvx2(const double* A, const dou
 }
 
 // Adds (kAccumulate) or writes M Q(rows, c) for every output column c, with M's six columns held
-// in registers as in subtractAvx2 and one broadcast per entry of Q.
+// in registers as in productAvx2 and one broadcast per entry of Q.
 template <bool kAccumulate>
 __attribute__((target("avx2,fma"))) void rotateHalf(const double* M, const double* Q_rows,
                                                     double* const* out) {
@@ -184,7 +190,11 @@ void subtractTransposedGatherAvx2(const Matrix6* blocks, const int* rows, std::s
 }
 
 void subtractProductTransposedAvx2(const Matrix6& A, const Matrix6& B, Matrix6& C) {
-  subtractAvx2(A.data(), B.data(), C.data());
+  productAvx2<true>(A.data(), B.data(), C.data());
+}
+
+void productTransposedAvx2(const Matrix6& A, const Matrix6& B, Matrix6& C) {
+  productAvx2<false>(A.data(), B.data(), C.data());
 }
 
 #else
@@ -193,6 +203,10 @@ bool hasAvx2Fma() { return false; }
 
 void subtractProductTransposedAvx2(const Matrix6& /*A*/, const Matrix6& /*B*/, Matrix6& /*C*/) {
   throw Error("subtractProductTransposedAvx2: not built for this processor");
+}
+
+void productTransposedAvx2(const Matrix6& /*A*/, const Matrix6& /*B*/, Matrix6& /*C*/) {
+  throw Error("productTransposedAvx2: not built for this processor");
 }
 
 void rotatePairAvx2(const Matrix6* /*A*/, const Matrix6* /*B*/, const Matrix12& /*Q*/,

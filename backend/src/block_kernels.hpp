@@ -34,6 +34,19 @@ inline void subtractProductTransposed(const Matrix6& A, const Matrix6& B, Matrix
   }
 }
 
+/// C = A B^T with AVX2 + FMA. Only call when hasAvx2Fma().
+void productTransposedAvx2(const Matrix6& A, const Matrix6& B, Matrix6& C);
+
+/// C = A B^T, the fastest version this processor runs.
+inline void productTransposed(const Matrix6& A, const Matrix6& B, Matrix6& C) {
+  static const bool avx2 = hasAvx2Fma();
+  if (avx2) {
+    productTransposedAvx2(A, B, C);
+  } else {
+    C.noalias() = A * B.transpose();
+  }
+}
+
 /// [A_out B_out] = [A B] Q (6x12 times 12x12); a null A or B stands for a zero block.
 void rotatePairGeneric(const Matrix6* A, const Matrix6* B, const Matrix12& Q, Matrix6& A_out,
                        Matrix6& B_out);

@@ -201,7 +201,7 @@ void recomputeColumn(IncrementalSmoother::State& s, int j) {
     const int acc_slot = s.slot_of_row[i];
     s.slot_of_row[i] = -1;
     s.merged_rows[q] = i;
-    s.merged_L[q].noalias() = s.acc_blocks[acc_slot] * L_diag_inv.transpose();
+    kernels::productTransposed(s.acc_blocks[acc_slot], L_diag_inv, s.merged_L[q]);
     if (acc_slot >= old_count) s.mutableNode(i).row_struct.push_back(j);
   }
   s.installColumn(j, L_jj, L_diag_inv, y, s.merged_rows, s.merged_L);

@@ -36,6 +36,21 @@ TEST(BlockKernels, Avx2ProductMatchesEigen) {
   }
 }
 
+TEST(BlockKernels, Avx2SetProductMatchesEigen) {
+  if (!hasAvx2Fma()) GTEST_SKIP() << "this processor has no AVX2 + FMA";
+  std::mt19937 rng(13);
+  for (double scale : {1e-3, 1.0, 1e4}) {
+    for (int trial = 0; trial < 100; ++trial) {
+      const Matrix6 A = randomBlock(rng, scale), B = randomBlock(rng, scale);
+      Matrix6 actual = randomBlock(rng, 1.0);  // overwritten, not accumulated into
+      productTransposedAvx2(A, B, actual);
+      const Matrix6 expected = A * B.transpose();
+      EXPECT_LE((actual - expected).cwiseAbs().maxCoeff(), 1e-14 * 6 * scale * scale)
+          << "scale " << scale;
+    }
+  }
+}
+
 TEST(BlockKernels, Avx2RotationMatchesEigen) {
   if (!hasAvx2Fma()) GTEST_SKIP() << "this processor has no AVX2 + FMA";
   std::mt19937 rng(3);
