@@ -3,6 +3,7 @@
 // a loop closure every 1000 frames). Prints markdown tables.
 //
 //   incremental_bench [--data DIR] [--chain N (0: none)] [--skip-g2o] [--natural] [--skip K]
+//                     [--fill-growth G]
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
@@ -125,6 +126,8 @@ int main(int argc, char** argv) {
     }
     if (!std::strcmp(argv[a], "--skip") && a + 1 < argc)
       g_params.relinearize_skip = std::stoi(argv[++a]);
+    if (!std::strcmp(argv[a], "--fill-growth") && a + 1 < argc)
+      g_params.fill_growth_for_reorder = std::stod(argv[++a]);
   }
   if (g2o) {
     std::printf(
