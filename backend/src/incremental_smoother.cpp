@@ -359,6 +359,7 @@ UpdateResult IncrementalSmoother::update(const std::vector<FactorPtr>& new_facto
     const std::vector<RelinearizationMove> moves = takeRelinearizationMoves(s);
     result.reordered = s.reorder(moves);
     if (result.reordered) {
+      result.variables_reeliminated = s.nodes.size();
       // With a step in this update too, a variable may have moved twice: counted once.
       for (const RelinearizationMove& move : moves) moved.push_back(move.position);
       std::sort(moved.begin(), moved.end());

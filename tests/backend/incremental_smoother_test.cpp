@@ -152,6 +152,7 @@ TEST(IncrementalSmoother, ReorderWaitsForARelinearizationStepAndMakesItsMoves) {
     natural.update(factors, values);
     if (!a.reordered) continue;
     ++reorders;
+    EXPECT_EQ(a.variables_reeliminated, reordering.numVariables()) << "rebuilt in full";
     if (a.variables_relinearized > 0) ++reorders_relinearizing;
     EXPECT_EQ((i + 2) % skip, 0) << "update " << i + 1 << " of a relinearization step";
   }

@@ -89,7 +89,8 @@ struct UpdateResult {
   std::vector<FactorId> new_factor_ids;
   /// Variables whose linearization point moved in this update.
   std::size_t variables_relinearized = 0;
-  /// Block columns of L changed in this update (recomputed or rank-updated).
+  /// Block columns of L changed in this update (recomputed or rank-updated; all of them when
+  /// the update reordered).
   std::size_t variables_reeliminated = 0;
   /// Column rank updates made in this update (one per column on each new factor's path).
   std::size_t variables_rank_updated = 0;
