@@ -129,6 +129,10 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[a], "--fill-growth") && a + 1 < argc)
       g_params.fill_growth_for_reorder = std::stod(argv[++a]);
   }
+  if (n < 0) {
+    std::fprintf(stderr, "incremental_bench: --chain must be >= 0 (0: no chain), got %d\n", n);
+    return 2;
+  }
   if (g2o) {
     std::printf(
         "| dataset | vertices / edges | replay total (s) | update p50 / p99 / max (ms) | final "
@@ -137,10 +141,6 @@ int main(int argc, char** argv) {
     for (const char* name : {"parking-garage", "sphere2500", "torus3D"}) {
       replayG2o(data + "/posegraph/" + name + ".g2o", name);
     }
-  }
-  if (n < 0) {
-    std::fprintf(stderr, "incremental_bench: --chain must be >= 0 (0: no chain), got %d\n", n);
-    return 2;
   }
   if (n == 0) return 0;
   std::printf(

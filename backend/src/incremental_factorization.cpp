@@ -210,7 +210,7 @@ void recomputeColumn(IncrementalSmoother::State& s, int j) {
 
 }  // namespace
 
-std::size_t IncrementalSmoother::State::refactor() {
+void IncrementalSmoother::State::refactor() {
   // Min-heap of positions: a column is computed after every descendant that changed.
   heap.clear();
   for (int j : seeds) {
@@ -218,13 +218,11 @@ std::size_t IncrementalSmoother::State::refactor() {
     solve_stamp[j] = stamp;
   }
   std::make_heap(heap.begin(), heap.end(), std::greater<int>());
-  std::size_t count = 0;
   while (!heap.empty()) {
     std::pop_heap(heap.begin(), heap.end(), std::greater<int>());
     const int j = heap.back();
     heap.pop_back();
     recomputeColumn(*this, j);
-    ++count;
     const VarNode& nj = nodes[j];
     if (!nj.L_rows.empty() && solve_stamp[nj.L_rows.front()] != stamp) {
       const int parent = nj.L_rows.front();
@@ -233,7 +231,6 @@ std::size_t IncrementalSmoother::State::refactor() {
       std::push_heap(heap.begin(), heap.end(), std::greater<int>());
     }
   }
-  return count;
 }
 
 void IncrementalSmoother::State::backSubstitute(const std::vector<int>& start, bool full) {

@@ -116,7 +116,7 @@ bool IncrementalSmoother::State::reorder(const std::vector<RelinearizationMove>&
     return false;
   }
   backSubstitute({}, true);
-  fill_at_last_order = static_cast<double>(num_L_blocks) / static_cast<double>(num_H_blocks);
+  fill_at_last_order = fill();
   return true;
 }
 

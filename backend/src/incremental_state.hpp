@@ -176,8 +176,8 @@ struct IncrementalSmoother::State {
   /// Whether adding `new_factors` by rankUpdate() takes fewer block products than
   /// recomputing the union of their paths, estimated on the current structure.
   bool rankUpdatesCheaper(const std::vector<FactorPtr>& new_factors);
-  /// Recomputes the columns of L (and y) of every ancestor of the seeds; returns how many.
-  std::size_t refactor();
+  /// Recomputes the columns of L (and y) of every ancestor of the seeds.
+  void refactor();
   /// Recomputes delta from the root down, starting from `start` and spreading below while the
   /// change exceeds the wildfire threshold (`full`: every position).
   void backSubstitute(const std::vector<int>& start, bool full);
