@@ -12,7 +12,6 @@
 namespace lcl::backend {
 namespace {
 
-using testing::factorsEndingAt;
 using testing::makeLoopGraph;
 using testing::maxPoseDifference;
 using Insertion = IncrementalSmootherParams::FactorInsertion;
@@ -42,10 +41,7 @@ TEST_P(RankUpdate, EqualsRecomputationAfterEveryUpdate) {
   IncrementalSmoother recomputed(paramsFor(Insertion::kRecompute, GetParam()));
   std::size_t rank_updates = 0;
   for (int i = 0; i < n; ++i) {
-    std::vector<FactorPtr> factors = factorsEndingAt(g.factors, i);
-    if (i == 0) factors.insert(factors.begin(), g.anchors.begin(), g.anchors.end());
-    Values values;
-    values.insert(Key(i), g.initial.at<SE3>(Key(i)));
+    auto [factors, values] = testing::vertexUpdate(g, i);
     const UpdateResult a = ranked.update(factors, values);
     const UpdateResult b = recomputed.update(factors, values);
     rank_updates += a.variables_rank_updated;
@@ -87,10 +83,7 @@ TEST(RankUpdate, CheaperChoiceEqualsRecomputation) {
   IncrementalSmoother recomputed(paramsFor(Insertion::kRecompute, Reordering::kConstrainedColamd));
   int rank_updates = 0, recomputations = 0;
   for (int i = 0; i < rows * cols; ++i) {
-    std::vector<FactorPtr> factors = factorsEndingAt(g.factors, i);
-    if (i == 0) factors.insert(factors.begin(), g.anchors.begin(), g.anchors.end());
-    Values values;
-    values.insert(Key(i), g.initial.at<SE3>(Key(i)));
+    auto [factors, values] = testing::vertexUpdate(g, i);
     const UpdateResult a = chosen.update(factors, values);
     recomputed.update(factors, values);
     if (a.variables_rank_updated > 0) {

@@ -118,11 +118,8 @@ TEST(IncrementalSmoother, ReorderAfterARemovedLoopClosureEqualsBatchWithoutIt) {
   FactorId wrong_id = 0;
   int reorders_after_removal = 0;
   for (int i = 0; i < n; ++i) {
-    std::vector<FactorPtr> factors = testing::factorsEndingAt(g.factors, i);
-    if (i == 0) factors.insert(factors.begin(), g.anchors.begin(), g.anchors.end());
+    auto [factors, values] = testing::vertexUpdate(g, i);
     if (i == 35) factors.push_back(wrong);
-    Values values;
-    values.insert(Key(i), g.initial.at<SE3>(Key(i)));
     const UpdateResult result = smoother.update(
         factors, values, i == 45 ? std::vector<FactorId>{wrong_id} : std::vector<FactorId>{});
     if (i == 35) wrong_id = result.new_factor_ids.back();
@@ -144,10 +141,7 @@ TEST(IncrementalSmoother, ReorderWaitsForARelinearizationStepAndMakesItsMoves) {
   IncrementalSmoother natural(params);
   int reorders = 0, reorders_relinearizing = 0;
   for (int i = 0; i < n; ++i) {
-    std::vector<FactorPtr> factors = testing::factorsEndingAt(g.factors, i);
-    if (i == 0) factors.insert(factors.begin(), g.anchors.begin(), g.anchors.end());
-    Values values;
-    values.insert(Key(i), g.initial.at<SE3>(Key(i)));
+    auto [factors, values] = testing::vertexUpdate(g, i);
     const UpdateResult a = reordering.update(factors, values);
     natural.update(factors, values);
     if (!a.reordered) continue;

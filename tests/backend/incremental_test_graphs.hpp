@@ -104,15 +104,22 @@ inline TestGraph makeGridGraph(int rows, int cols, unsigned seed = 3) {
   return g;
 }
 
-/// The factors of `all` whose newest key is `i`, in order.
-inline std::vector<FactorPtr> factorsEndingAt(const std::vector<FactorPtr>& all, int i) {
-  std::vector<FactorPtr> out;
-  for (const FactorPtr& f : all) {
+/// The replay update of vertex `i` of `g`: the factors whose newest key is `i` (after the
+/// anchors, for x0) and the initial value of x_i.
+struct VertexUpdate {
+  std::vector<FactorPtr> factors;
+  Values values;
+};
+inline VertexUpdate vertexUpdate(const TestGraph& g, int i) {
+  VertexUpdate update;
+  if (i == 0) update.factors = g.anchors;
+  for (const FactorPtr& f : g.factors) {
     int newest = 0;
     for (Key key : f->keys()) newest = std::max(newest, static_cast<int>(key.index()));
-    if (newest == i) out.push_back(f);
+    if (newest == i) update.factors.push_back(f);
   }
-  return out;
+  update.values.insert(Key(i), g.initial.at<SE3>(Key(i)));
+  return update;
 }
 
 /// "Natural" or "Colamd", for INSTANTIATE_TEST_SUITE_P.
