@@ -2,6 +2,7 @@ lcl_add_module(io
   SOURCES
     src/atomic_file.cpp
     src/g2o_information.cpp
+    src/output_files.cpp
     src/g2o_reader.cpp
     src/g2o_writer.cpp
     src/association.cpp

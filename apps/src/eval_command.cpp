@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "lcl/eval/metrics.hpp"
 #include "lcl/io/trajectory.hpp"
+#include "trajectory_input.hpp"
 
 namespace lcl::apps {
 namespace {
@@ -29,30 +30,11 @@ struct EvalOptions {
   std::string json;
 };
 
-struct LoadedTrajectory {
-  io::Trajectory poses;
-  bool has_real_times = true;
-};
-
-LoadedTrajectory load(const std::string& path, const std::string& format,
-                      const std::string& times) {
-  io::TrajectoryReadOptions options;
-  options.format = io::parseTrajectoryFormat(format);
-  options.kitti_times_path = times;
-  if (options.format == io::TrajectoryFormat::kAuto) {
-    options.format = io::detectTrajectoryFormat(path);
-  }
-  LoadedTrajectory loaded;
-  loaded.poses = io::readTrajectory(path, options);
-  loaded.has_real_times = options.format != io::TrajectoryFormat::kKitti || !times.empty();
-  return loaded;
-}
-
 void run(const EvalOptions& options) {
-  const LoadedTrajectory estimate =
-      load(options.estimate, options.estimate_format, options.estimate_times);
-  const LoadedTrajectory ground_truth =
-      load(options.ground_truth, options.ground_truth_format, options.ground_truth_times);
+  const LoadedTrajectory estimate = loadTrajectory(options.estimate, options.estimate_format,
+                                                   options.estimate_times, "--est-times");
+  const LoadedTrajectory ground_truth = loadTrajectory(
+      options.ground_truth, options.ground_truth_format, options.ground_truth_times, "--gt-times");
 
   eval::MetricsParams params;
   params.alignment = eval::parseAlignment(options.alignment);

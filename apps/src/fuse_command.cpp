@@ -5,11 +5,13 @@
 //   2. run the FusionPipeline frame by frame (progress on stderr);
 //   3. measure SLAM, SCR and fused against the ground truth (if given), print a table laid out
 //      as the paper's Table 1;
-//   4. write fused.tum, fused.kitti, metrics.json and trajectory.png into a staging folder and
-//      move them into --out only when all of them are written.
+//   4. write fused.tum, fused.kitti, metrics.json and trajectory.png beside their places in
+//      --out and move them there only when all of them are written (io/output_files.hpp).
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -23,8 +25,10 @@
 #include "lcl/frontends/strategies/strategy_config.hpp"
 #include "lcl/io/association.hpp"
 #include "lcl/io/loops.hpp"
+#include "lcl/io/output_files.hpp"
 #include "lcl/io/scr_poses.hpp"
 #include "lcl/io/trajectory.hpp"
+#include "trajectory_input.hpp"
 
 namespace lcl::apps {
 namespace {
@@ -33,7 +37,7 @@ namespace fs = std::filesystem;
 using frontends::ScrMeasurement;
 
 struct FuseOptions {
-  std::string slam, scr, gt, loops, config, out;
+  std::string slam, slam_times, scr, gt, gt_times, loops, config, out;
   std::string strategy;  // empty: the config's
   int interval = 0;      // 0: the config's
   std::string anchor;    // empty: the config's
@@ -48,9 +52,34 @@ struct FuseInputs {
   std::vector<io::LoopClosure> loops;
 };
 
+/// The ground truth; a KITTI file without times is paired with the SLAM frames by index, which
+/// needs one pose per frame.
+io::Trajectory readGroundTruth(const FuseOptions& o, const io::Trajectory& slam) {
+  LoadedTrajectory gt = loadTrajectory(o.gt, "auto", o.gt_times, "--gt-times");
+  if (gt.has_real_times) return gt.poses;
+  if (gt.poses.size() != slam.size()) {
+    throw InvalidArgument(o.gt + ": KITTI poses carry no times, and their count (" +
+                          std::to_string(gt.poses.size()) + ") is not the number of SLAM frames (" +
+                          std::to_string(slam.size()) +
+                          ") to pair them by index; give their times with --gt-times");
+  }
+  std::fprintf(stderr,
+               "lcl fuse: %s: KITTI poses without times, paired with the SLAM frames by index\n",
+               o.gt.c_str());
+  for (std::size_t i = 0; i < slam.size(); ++i) gt.poses[i].t = slam[i].t;
+  return gt.poses;
+}
+
 FuseInputs readInputs(const FuseOptions& o) {
   FuseInputs in;
-  in.slam = io::readTrajectory(o.slam);
+  const LoadedTrajectory slam = loadTrajectory(o.slam, "auto", o.slam_times, "--slam-times");
+  in.slam = slam.poses;
+  if (!slam.has_real_times) {
+    std::fprintf(stderr,
+                 "lcl fuse: %s: KITTI poses without times; frame i is taken at i * 0.1 s for "
+                 "the SCR association (--slam-times gives the real ones)\n",
+                 o.slam.c_str());
+  }
   const std::vector<io::ScrObservation> scr = io::readScrPoses(o.scr);
   in.scr_trajectory = io::toTrajectory(scr);
   in.scr_by_frame.resize(in.slam.size());
@@ -75,8 +104,18 @@ FuseInputs readInputs(const FuseOptions& o) {
     }
     in.scr_by_frame[frame] = m;
   }
-  if (!o.gt.empty()) in.gt = io::readTrajectory(o.gt);
-  if (!o.loops.empty()) in.loops = io::readLoopClosures(o.loops);
+  if (!o.gt.empty()) in.gt = readGroundTruth(o, in.slam);
+  if (!o.loops.empty()) {
+    in.loops = io::readLoopClosures(o.loops);
+    for (const io::LoopClosure& loop : in.loops) {
+      if (std::max(loop.i, loop.j) >= in.slam.size()) {
+        throw ParseError(o.loops, loop.line,
+                         "loop closure " + std::to_string(loop.i) + " -> " +
+                             std::to_string(loop.j) + " refers to a frame past the last of " +
+                             o.slam + " (" + std::to_string(in.slam.size()) + " frames)");
+      }
+    }
+  }
   return in;
 }
 
@@ -109,12 +148,18 @@ SE3 groundTruthAtFirstFrame(const FuseInputs& in) {
   return (*in.gt)[pairs.front().second].T_world_body;
 }
 
+/// `value` if the trajectory has 100 m segments, otherwise NaN (null in JSON, n/a in the table).
+double perSegment(const eval::Metrics& m, double value) {
+  return m.rpe_100m.segments > 0 ? value : std::numeric_limits<double>::quiet_NaN();
+}
+
 eval::JsonObject metricsJson(const eval::Metrics& m) {
   eval::JsonObject o;
   o.add("ate_m", m.ate_m.mean)
       .add("are_deg", m.are_deg.mean)
-      .add("rte_pct_100m", m.rpe_100m.translation_percent)
-      .add("rre_deg_100m", m.rpe_100m.rotation_deg_per_100m)
+      .add("rte_pct_100m", perSegment(m, m.rpe_100m.translation_percent))
+      .add("rre_deg_100m", perSegment(m, m.rpe_100m.rotation_deg_per_100m))
+      .add("rpe_100m_segments", m.rpe_100m.segments)
       .add("end_point_m", m.end_point_error_m)
       .add("associated_poses", m.associated_poses);
   return o;
@@ -124,6 +169,11 @@ void printTable(const eval::Metrics& scr, const eval::Metrics& slam, const eval:
   std::printf("%-8s | %9s %9s | %11s %11s %14s\n", "Methods", "ATE", "ARE", "ATE/100m", "ARE/100m",
               "End Point Err");
   auto row = [](const char* name, const eval::Metrics& m) {
+    if (m.rpe_100m.segments == 0) {  // shorter than 100 m
+      std::printf("%-8s | %8.3fm %8.3f° | %11s %13s %12.3fm\n", name, m.ate_m.mean, m.are_deg.mean,
+                  "n/a", "n/a", m.end_point_error_m);
+      return;
+    }
     std::printf("%-8s | %8.3fm %8.3f° | %10.3f%% %8.3f°/100m %12.3fm\n", name, m.ate_m.mean,
                 m.are_deg.mean, m.rpe_100m.translation_percent, m.rpe_100m.rotation_deg_per_100m,
                 m.end_point_error_m);
@@ -136,6 +186,7 @@ void printTable(const eval::Metrics& scr, const eval::Metrics& slam, const eval:
 void runFuse(const FuseOptions& o) {
   const FuseInputs in = readInputs(o);
   const frontends::FusionConfig config = makeConfig(o);
+  io::prepareOutputDirectory(o.out);  // before the run, not after it
   std::optional<SE3> first;
   if (config.fusion.anchor_mode == frontends::AnchorMode::kGroundTruthFirst) {
     first = groundTruthAtFirstFrame(in);
@@ -209,25 +260,17 @@ void runFuse(const FuseOptions& o) {
       s.scr_priors_inserted, s.scr_priors_retracted, s.total_s, eval::percentile(s.frame_ms, 0.5),
       eval::percentile(s.frame_ms, 0.99));
 
-  // Everything goes to a staging folder first; only complete outputs reach --out.
-  fs::create_directories(o.out);
-  const fs::path staging = fs::path(o.out) / ".lcl-fuse-staging";
-  fs::remove_all(staging);
-  fs::create_directories(staging);
-  const char* names[] = {"fused.tum", "fused.kitti", "metrics.json", "trajectory.png"};
-  try {
-    io::writeTrajectory((staging / names[0]).string(), fused, io::TrajectoryFormat::kTum);
-    io::writeTrajectory((staging / names[1]).string(), fused, io::TrajectoryFormat::kKitti);
-    eval::writeJsonFile((staging / names[2]).string(), json);
-    eval::PlotOptions plot;
-    plot.title = std::string("lcl fuse --strategy ") + frontends::toString(config.strategy);
-    eval::writeTopViewPlot((staging / names[3]).string(), layers, plot);
-    for (const char* name : names) fs::rename(staging / name, fs::path(o.out) / name);
-  } catch (...) {
-    fs::remove_all(staging);
-    throw;
-  }
-  fs::remove_all(staging);
+  io::OutputFiles outputs;
+  const fs::path out(o.out);
+  io::writeTrajectory(outputs.stage((out / "fused.tum").string()), fused,
+                      io::TrajectoryFormat::kTum);
+  io::writeTrajectory(outputs.stage((out / "fused.kitti").string()), fused,
+                      io::TrajectoryFormat::kKitti);
+  eval::writeJsonFile(outputs.stage((out / "metrics.json").string()), json);
+  eval::PlotOptions plot;
+  plot.title = std::string("lcl fuse --strategy ") + frontends::toString(config.strategy);
+  eval::writeTopViewPlot(outputs.stage((out / "trajectory.png").string()), layers, plot);
+  outputs.commit();
 }
 
 }  // namespace
@@ -237,8 +280,11 @@ void addFuseCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("fuse", "fuse SLAM odometry with SCR poses (paper's LCL)");
   cmd->add_option("--slam", options->slam, "SLAM trajectory (TUM/KITTI/NCLT), T_odom_body")
       ->required();
+  cmd->add_option("--slam-times", options->slam_times, "times file of a KITTI --slam file");
   cmd->add_option("--scr", options->scr, "SCR poses (TUM + optional fit columns)")->required();
   cmd->add_option("--gt", options->gt, "ground truth, for metrics and --anchor gt-first");
+  cmd->add_option("--gt-times", options->gt_times,
+                  "times file of a KITTI --gt file (without it: paired by index)");
   cmd->add_option("--loops", options->loops, "loop closures (g2o EDGE_SE3:QUAT, frame indices)");
   cmd->add_option("--config", options->config, "YAML configuration (config/fusion.yaml)");
   cmd->add_option("--strategy", options->strategy, "dense|interval|turning|uncertainty|none")

@@ -5,7 +5,7 @@
 //   3. initialize: the file's vertices (chained odometry) or chordal relaxation;
 //   4. solve with Gauss-Newton, Levenberg-Marquardt or Ceres, or (--incremental) replay the
 //      graph through the IncrementalSmoother one vertex at a time, as iSAM2 benchmarks do;
-//   5. report on stdout, then write the optional g2o and JSON outputs, atomically.
+//   5. report on stdout, then write the optional g2o and JSON outputs, both or neither.
 //
 // Errors are the edges-only objective 0.5 * sum of squared whitened residuals, the anchor
 // excluded (it is reported separately as anchor_error); docs/g2o.md.
@@ -29,6 +29,7 @@
 #include "lcl/factors/prior_factor.hpp"
 #include "lcl/io/atomic_file.hpp"
 #include "lcl/io/g2o.hpp"
+#include "lcl/io/output_files.hpp"
 
 namespace lcl::apps {
 namespace {
@@ -247,10 +248,12 @@ void runOptimize(const OptimizeOptions& options) {
   const PoseGraphProblem problem = loadProblem(options);
   const OptimizeReport report = optimize(problem, options);
   printSummary(problem, options, report);
+  io::OutputFiles outputs;  // both files or neither
   if (!options.output.empty()) {
-    io::writeG2o(options.output, report.result.values, problem.g2o.edges);
+    io::writeG2o(outputs.stage(options.output), report.result.values, problem.g2o.edges);
   }
-  if (!options.json.empty()) writeJson(options.json, problem, options, report);
+  if (!options.json.empty()) writeJson(outputs.stage(options.json), problem, options, report);
+  outputs.commit();
 }
 
 }  // namespace

@@ -4,8 +4,9 @@
 //      to --frames;
 //   2. SLAM: the real odometry re-based to the identity, or synthetic drift of the ground truth;
 //   3. SCR: the ground truth with the errors of the chosen profile, and fit statistics;
-//   4. measure the realised errors, write gt.tum, slam.tum, scr.tum and case.yaml (each
-//      atomically) and print the errors.
+//   4. measure the realised errors, write gt.tum, slam.tum, scr.tum and case.yaml (all four
+//      or none) and print the errors.
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -17,6 +18,7 @@
 #include "commands.hpp"
 #include "lcl/core/exceptions.hpp"
 #include "lcl/io/atomic_file.hpp"
+#include "lcl/io/output_files.hpp"
 #include "lcl/io/scr_poses.hpp"
 #include "lcl/io/trajectory.hpp"
 #include "lcl/sim/drift_model.hpp"
@@ -244,12 +246,14 @@ void runSynth(const SynthOptions& o) {
   errors.burst_frames = scr.burst_frames;
   errors.burst_count = scr.burst_count;
 
-  std::filesystem::create_directories(o.out);
+  io::prepareOutputDirectory(o.out);
   const std::filesystem::path dir(o.out);
-  writeTum((dir / "gt.tum").string(), gt, o.compact);
-  writeTum((dir / "slam.tum").string(), slam, o.compact);
-  writeScr((dir / "scr.tum").string(), scr, o.compact);
-  writeCaseYaml((dir / "case.yaml").string(), o, range, drift, scr_params, errors);
+  io::OutputFiles outputs;  // all four files or none
+  writeTum(outputs.stage((dir / "gt.tum").string()), gt, o.compact);
+  writeTum(outputs.stage((dir / "slam.tum").string()), slam, o.compact);
+  writeScr(outputs.stage((dir / "scr.tum").string()), scr, o.compact);
+  writeCaseYaml(outputs.stage((dir / "case.yaml").string()), o, range, drift, scr_params, errors);
+  outputs.commit();
 
   std::printf("frames %zu (%zu:%zu), length %.1f m\n", gt.size(), range.begin, range.end,
               errors.length_m);
@@ -282,7 +286,17 @@ void addSynthCommand(CLI::App& app) {
   command->add_option("--profile", options->profile, "SCR error profile")
       ->required()
       ->check(CLI::IsMember(sim::scrProfileNames()));
-  command->add_option("--seed", options->seed, "seed of the SCR errors and synthetic drift");
+  command->add_option("--seed", options->seed, "seed of the SCR errors and synthetic drift")
+      ->check(CLI::Validator(
+          [](const std::string& text) {
+            std::uint64_t value = 0;
+            const char* end = text.data() + text.size();
+            const auto [stop, error] = std::from_chars(text.data(), end, value);
+            return error == std::errc() && stop == end
+                       ? std::string()
+                       : "expected an integer in [0, 2^64 - 1], got '" + text + "'";
+          },
+          "UINT64"));
   command->add_option("--frames", options->frames, "frames a:b (half-open) of the ground truth");
   command->add_option("--out", options->out, "output directory")->required();
   command->add_flag("--compact", options->compact,

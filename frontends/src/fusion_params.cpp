@@ -45,13 +45,17 @@ void RetractionParams::validate() const {
   }
 }
 
+void FusionParams::validateAnchor() const {
+  anchor.validate();
+  requirePositive("first_pose_sigma_rad", first_pose_sigma_rad);
+  requirePositive("first_pose_sigma_m", first_pose_sigma_m);
+}
+
 void FusionParams::validate() const {
   odometry.validate();
   odometry_bias.validate();
   scr.validate();
-  anchor.validate();
-  requirePositive("first_pose_sigma_rad", first_pose_sigma_rad);
-  requirePositive("first_pose_sigma_m", first_pose_sigma_m);
+  validateAnchor();
   retraction.validate();
   loops.validate();
   smoother.validate();

@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <ios>
 #include <sstream>
@@ -27,14 +28,18 @@ constexpr std::size_t kEdgeFields = 1 + 2 + 7 + 21;  // tag, ids, pose, informat
 constexpr double kQuaternionNormTolerance = 1e-3;
 
 std::string readWholeFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw Error("cannot open '" + path + "': " + std::strerror(errno));
-  std::string text(static_cast<std::size_t>(in.tellg()), '\0');
-  in.seekg(0);
-  if (!in.read(text.data(), static_cast<std::streamsize>(text.size()))) {
-    throw Error("cannot read '" + path + "'");
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) {
+    throw Error("cannot read '" + path + "': it is a directory");
   }
-  return text;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error("cannot open '" + path + "': " + std::strerror(errno));
+  std::ostringstream text;  // also reads pipes, which cannot seek
+  text << in.rdbuf();
+  if (in.bad()) throw Error("cannot read '" + path + "'");
+  std::string content = text.str();
+  if (content.rfind("\xEF\xBB\xBF", 0) == 0) content.erase(0, 3);  // UTF-8 byte order mark
+  return content;
 }
 
 bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }

@@ -26,14 +26,16 @@ LoopClosure parseEdge(const std::string& path, const detail::DataLine& line,
   detail::checkFieldCount(path, line, fields.size(), {kEdgeFields},
                           "'EDGE_SE3:QUAT i j x y z qx qy qz qw' and 21 information entries");
   LoopClosure loop;
+  loop.line = line.number;
   loop.i = parseIndex(path, line, fields[1]);
   loop.j = parseIndex(path, line, fields[2]);
   if (loop.i == loop.j) throw ParseError(path, line.number, "loop closure from a frame to itself");
   const std::vector<std::string> numbers(fields.begin() + 3, fields.end());
-  const std::vector<double> v = detail::parseNumbers(path, line, numbers);
+  const std::vector<double> v = detail::parseNumbers(path, line, numbers, 4);
   const SO3 R =
       detail::rotationFromQuaternion(path, line, v[6], v[3], v[4], v[5], quaternion_tolerance);
   loop.T_i_j = SE3(R, Vector3(v[0], v[1], v[2]));
+  detail::checkTranslation(path, line, loop.T_i_j.translation());
   Matrix6 information_g2o;
   std::size_t k = 7;
   for (int r = 0; r < 6; ++r) {

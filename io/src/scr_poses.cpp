@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "lcl/core/exceptions.hpp"
 #include "lcl/io/atomic_file.hpp"
@@ -26,6 +27,10 @@ ScrFitStats parseFit(const std::string& path, const detail::DataLine& line,
     throw ParseError(path, line.number,
                      "num_points '" + fields[10] + "' is not a non-negative integer");
   }
+  if (num_points > std::numeric_limits<std::int32_t>::max()) {
+    throw ParseError(path, line.number,
+                     "num_points " + fields[10] + " is implausibly large (above 2^31 - 1)");
+  }
   fit.num_points = static_cast<std::size_t>(num_points);
   return fit;
 }
@@ -47,6 +52,7 @@ std::vector<ScrObservation> readScrPoses(const std::string& path, double quatern
     const SO3 R =
         detail::rotationFromQuaternion(path, line, v[7], v[4], v[5], v[6], quaternion_tolerance);
     obs.T_world_body = SE3(R, Vector3(v[1], v[2], v[3]));
+    detail::checkTranslation(path, line, obs.T_world_body.translation());
     if (fields.size() == 11) obs.fit = parseFit(path, line, fields, v);
     if (!observations.empty()) detail::checkTimeOrder(path, line, obs.t, observations.back().t);
     observations.push_back(obs);

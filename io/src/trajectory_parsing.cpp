@@ -2,8 +2,10 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -30,6 +32,10 @@ std::string formatNumber(double value) {
 }  // namespace
 
 std::vector<DataLine> readDataLines(const std::string& path) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) {
+    throw Error("cannot read '" + path + "': it is a directory");
+  }
   std::ifstream in(path);
   if (!in) throw Error("cannot open '" + path + "': " + std::strerror(errno));
   std::vector<DataLine> lines;
@@ -37,6 +43,7 @@ std::vector<DataLine> readDataLines(const std::string& path) {
   std::size_t number = 0;
   while (std::getline(in, text)) {
     ++number;
+    if (number == 1 && text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);  // byte order mark
     const std::string trimmed = trim(text);
     if (trimmed.empty() || trimmed[0] == '#') continue;
     lines.push_back({number, trimmed});
@@ -64,19 +71,21 @@ std::vector<std::string> splitFields(const std::string& text, char separator) {
 }
 
 std::vector<double> parseNumbers(const std::string& path, const DataLine& line,
-                                 const std::vector<std::string>& fields) {
+                                 const std::vector<std::string>& fields, std::size_t first_column) {
   std::vector<double> numbers(fields.size());
   for (std::size_t k = 0; k < fields.size(); ++k) {
     const char* begin = fields[k].c_str();
     char* end = nullptr;
     numbers[k] = std::strtod(begin, &end);
     if (fields[k].empty() || end != begin + fields[k].size()) {
-      throw ParseError(path, line.number,
-                       "column " + std::to_string(k + 1) + " '" + fields[k] + "' is not a number");
+      throw ParseError(
+          path, line.number,
+          "column " + std::to_string(k + first_column) + " '" + fields[k] + "' is not a number");
     }
     if (!std::isfinite(numbers[k])) {
-      throw ParseError(path, line.number,
-                       "column " + std::to_string(k + 1) + " '" + fields[k] + "' is not finite");
+      throw ParseError(
+          path, line.number,
+          "column " + std::to_string(k + first_column) + " '" + fields[k] + "' is not finite");
     }
   }
   return numbers;
@@ -123,6 +132,24 @@ void checkTimeOrder(const std::string& path, const DataLine& line, double t, dou
     throw ParseError(path, line.number,
                      "timestamp " + formatNumber(t) + " goes backwards (previous " +
                          formatNumber(previous_t) + ")");
+  }
+}
+
+namespace {
+
+std::string shortNumber(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
+
+}  // namespace
+
+void checkTranslation(const std::string& path, const DataLine& line, const Vector3& t) {
+  if (!(t.cwiseAbs().maxCoeff() <= kMaxCoordinateM)) {
+    throw ParseError(path, line.number,
+                     "position (" + shortNumber(t.x()) + ", " + shortNumber(t.y()) + ", " +
+                         shortNumber(t.z()) + ") m is beyond 1e8 m: corrupt input?");
   }
 }
 

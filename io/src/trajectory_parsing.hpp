@@ -25,9 +25,11 @@ std::vector<DataLine> readDataLines(const std::string& path);
 /// Splits on white space, or on `separator` (surrounding white space trimmed) if it is not ' '.
 std::vector<std::string> splitFields(const std::string& text, char separator = ' ');
 
-/// Parses every field as a finite double; throws ParseError naming the field and its column.
+/// Parses every field as a finite double; throws ParseError naming the field and its column
+/// (`fields[0]` is column `first_column` of the line, counted from 1).
 std::vector<double> parseNumbers(const std::string& path, const DataLine& line,
-                                 const std::vector<std::string>& fields);
+                                 const std::vector<std::string>& fields,
+                                 std::size_t first_column = 1);
 
 /// Parses a field made only of decimal digits (optionally a leading '-') as int64.
 bool parseInteger(const std::string& field, std::int64_t* value);
@@ -45,6 +47,12 @@ void checkTimeOrder(const std::string& path, const DataLine& line, double t, dou
 
 /// Throws ParseError (line 0) if `lines` is empty.
 void checkNotEmpty(const std::string& path, const std::vector<DataLine>& lines);
+
+/// Largest accepted translation coordinate (m): beyond any map on Earth, UTM included. Larger
+/// finite values are corrupt input, which would overflow the metrics or the solver later.
+constexpr double kMaxCoordinateM = 1e8;
+/// Throws ParseError if a coordinate of `t` exceeds kMaxCoordinateM in magnitude.
+void checkTranslation(const std::string& path, const DataLine& line, const Vector3& t);
 
 /// Sets 17 significant digits on `os`.
 void useFullPrecision(std::ostream& os);

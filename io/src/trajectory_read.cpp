@@ -55,7 +55,8 @@ StampedPose parseKitti(const std::string& path, const DataLine& line) {
   if (!(orthogonality <= 1e-2) || !(R.determinant() > 0.0)) {
     throw ParseError(
         path, line.number,
-        "3x3 block is not a rotation (||R^T R - I|| = " + std::to_string(orthogonality) + ")");
+        "3x3 block is not a rotation (||R^T R - I|| = " + std::to_string(orthogonality) +
+            ", det R = " + std::to_string(R.determinant()) + ")");
   }
   StampedPose pose;
   pose.T_world_body = SE3::fromMatrix(M);
@@ -180,6 +181,7 @@ Trajectory readTrajectory(const std::string& path, const TrajectoryReadOptions& 
       case TrajectoryFormat::kAuto:
         break;
     }
+    detail::checkTranslation(path, line, trajectory.back().T_world_body.translation());
     if (trajectory.size() > 1) {
       detail::checkTimeOrder(path, line, trajectory.back().t, trajectory[trajectory.size() - 2].t);
     }

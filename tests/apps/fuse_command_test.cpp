@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <filesystem>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "run_cli.hpp"
 
@@ -20,14 +22,31 @@ std::size_t lineCount(const std::string& text) {
   return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
 }
 
-/// 200 frames at 0.1 s, 1 m per frame along x; the SCR poses equal the SLAM ones.
-std::string straightTum(double time_offset = 0.0) {
+/// `frames` frames at 0.1 s, 1 m per frame along x; the SCR poses equal the SLAM ones.
+std::string straightTum(double time_offset = 0.0, int frames = 200) {
   std::ostringstream out;
   out.precision(17);
-  for (int i = 0; i < 200; ++i) {
+  for (int i = 0; i < frames; ++i) {
     out << time_offset + 0.1 * i << ' ' << i << " 0 0 0 0 0 1\n";
   }
   return out.str();
+}
+
+/// The same poses as straightTum, as KITTI rows (no times).
+std::string straightKitti(int frames) {
+  std::ostringstream out;
+  for (int i = 0; i < frames; ++i) out << "1 0 0 " << i << " 0 1 0 0 0 0 1 0\n";
+  return out.str();
+}
+
+/// Names in `dir` that start with ".lcl-" (staged or moved-aside files left behind).
+std::vector<std::string> leftovers(const std::string& dir) {
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(".lcl-", 0) == 0) names.push_back(name);
+  }
+  return names;
 }
 
 /// Replaces line `line` (1-based) of `text`.
@@ -75,7 +94,7 @@ TEST(FuseCommand, WritesEveryOutputOnTheDemoCase) {
   for (const char* name : {"fused.tum", "fused.kitti", "metrics.json", "trajectory.png"}) {
     EXPECT_TRUE(std::filesystem::exists(r.out_dir + "/" + name)) << name;
   }
-  EXPECT_FALSE(std::filesystem::exists(r.out_dir + "/.lcl-fuse-staging"));
+  EXPECT_TRUE(leftovers(r.out_dir).empty());
   EXPECT_EQ(lineCount(io::testing::readText(r.out_dir + "/fused.tum")), 2000u);
   const std::string metrics = io::testing::readText(r.out_dir + "/metrics.json");
   for (const char* key :
@@ -97,6 +116,73 @@ TEST(FuseCommand, AcceptsQuaternionsRoundedToFourDecimals) {
       dir.write("slam.tum", withLine(straightTum(), 3, "0.2 2 0 0 0.0012 -0.0043 0.0051 1.0000"));
   const FuseRun r = fuse(dir, slam, dir.write("scr.tum", straightTum()));
   EXPECT_EQ(r.run.exit_code, 0) << r.run.err;
+}
+
+TEST(FuseCommand, AFailedWriteKeepsThePreviousOutputs) {
+  const TempDir dir;
+  const std::string out = dir.file("out");
+  std::filesystem::create_directories(out + "/trajectory.png");  // cannot be replaced by a file
+  const std::string old_fused = dir.write("out/fused.tum", "previous run\n");
+  const FuseRun r =
+      fuse(dir, dir.write("slam.tum", straightTum()), dir.write("scr.tum", straightTum()));
+  EXPECT_NE(r.run.exit_code, 0);
+  const std::size_t error_at = r.run.err.find("lcl: error: ");  // after the progress lines
+  ASSERT_NE(error_at, std::string::npos) << r.run.err;
+  EXPECT_EQ(lineCount(r.run.err.substr(error_at)), 1u) << r.run.err;
+  EXPECT_NE(r.run.err.find("trajectory.png", error_at), std::string::npos) << r.run.err;
+  EXPECT_EQ(io::testing::readText(old_fused), "previous run\n");
+  EXPECT_FALSE(std::filesystem::exists(out + "/metrics.json"));
+  EXPECT_FALSE(std::filesystem::exists(out + "/fused.kitti"));
+  EXPECT_TRUE(leftovers(out).empty());
+}
+
+TEST(FuseCommand, ALoopClosurePastTheLastFrameIsAnError) {
+  const TempDir dir;
+  const std::string loops = dir.write(
+      "loops.g2o",
+      "# header\nEDGE_SE3:QUAT 10 200 0 0 0 0 0 0 1 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 1\n");
+  const FuseRun r = fuse(dir, dir.write("slam.tum", straightTum()),
+                         dir.write("scr.tum", straightTum()), {"--loops", loops});
+  expectOneErrorLine(r, loops + ":2:", "past the last");
+}
+
+TEST(FuseCommand, AKittiGroundTruthIsPairedByIndex) {
+  const TempDir dir;
+  // SLAM times 1000 s on, so that the KITTI file's own times (index * 0.1 s) would pair none.
+  const std::string slam = dir.write("slam.tum", straightTum(1000.0));
+  const std::string scr = dir.write("scr.tum", straightTum(1000.0));
+  const FuseRun r = fuse(
+      dir, slam, scr, {"--gt", dir.write("gt.kitti", straightKitti(200)), "--anchor", "gt-first"});
+  ASSERT_EQ(r.run.exit_code, 0) << r.run.err;
+  EXPECT_NE(r.run.err.find("by index"), std::string::npos) << r.run.err;
+  const std::string metrics = io::testing::readText(r.out_dir + "/metrics.json");
+  EXPECT_NE(metrics.find("\"associated_poses\": 200"), std::string::npos) << metrics;
+
+  const TempDir other;
+  const std::string short_gt = other.write("short.kitti", straightKitti(150));
+  const FuseRun mismatch = fuse(other, slam, scr, {"--gt", short_gt});
+  expectOneErrorLine(mismatch, short_gt, "--gt-times");
+}
+
+TEST(FuseCommand, RelativeErrorsOfATrajectoryShorterThan100mAreNull) {
+  const TempDir dir;
+  const std::string tum = straightTum(0.0, 50);
+  const FuseRun r = fuse(dir, dir.write("slam.tum", tum), dir.write("scr.tum", tum),
+                         {"--gt", dir.write("gt.tum", tum), "--anchor", "gt-first"});
+  ASSERT_EQ(r.run.exit_code, 0) << r.run.err;
+  const std::string metrics = io::testing::readText(r.out_dir + "/metrics.json");
+  EXPECT_NE(metrics.find("\"rte_pct_100m\": null"), std::string::npos) << metrics;
+  EXPECT_NE(metrics.find("\"rpe_100m_segments\": 0"), std::string::npos) << metrics;
+  EXPECT_NE(r.run.out.find("n/a"), std::string::npos) << r.run.out;
+}
+
+TEST(FuseCommand, AConfigurationThatIsADirectoryIsAnError) {
+  const TempDir dir;
+  std::filesystem::create_directories(dir.file("config.yaml"));
+  const FuseRun r =
+      fuse(dir, dir.write("slam.tum", straightTum()), dir.write("scr.tum", straightTum()),
+           {"--config", dir.file("config.yaml")});
+  expectOneErrorLine(r, "config.yaml", "directory");
 }
 
 struct BadInput {
@@ -135,7 +221,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"NonUnitQuaternion", "0.2 2 0 0 0 0 0 0.9", 0.0, nullptr, ":3:", "quaternion"},
         BadInput{"TimeGoesBackwards", "0.05 2 0 0 0 0 0 1", 0.0, nullptr, ":3:", "time"},
         BadInput{"NoSharedTimestamps", nullptr, 1000.0, nullptr, "S", "timestamp"},
-        BadInput{"InvalidYamlValue", nullptr, 0.0, "gate:\n  quantile: 2\n", ":2:", "quantile"}),
+        BadInput{"InvalidYamlValue", nullptr, 0.0, "gate:\n  quantile: 2\n", ":2:", "quantile"},
+        BadInput{"InvalidYamlValueBelowOthers", nullptr, 0.0,
+                 "anchor:\n  mode: estimate\n  num_samples: 8\n  translation_tol_m: -3\n",
+                 ":4:", "translation_tol_m"},
+        BadInput{"PositionBeyondAnyMap", "0.2 2 1e20 0 0 0 0 1", 0.0, nullptr, ":3:", "1e+20"}),
     [](const ::testing::TestParamInfo<BadInput>& p) { return std::string(p.param.name); });
 
 }  // namespace

@@ -81,6 +81,25 @@ TEST(StrategyConfig, NamesTheKeyTheValueAndTheLine) {
   EXPECT_NE(negative.find("-1"), std::string::npos) << negative;
 }
 
+TEST(StrategyConfig, ARangeErrorNamesTheLineOfItsKey) {
+  // Not the section's first key: the one whose value is out of range.
+  const std::string below = errorOf(
+      "odometry:\n  rotation_sigma_rad: 0.002\n\nanchor:\n  mode: estimate\n"
+      "  num_samples: 8\n  translation_tol_m: -3.0\n");
+  EXPECT_NE(below.find("test.yaml:7:"), std::string::npos) << below;
+  EXPECT_NE(below.find("translation_tol_m"), std::string::npos) << below;
+  const std::string strategy = errorOf("# comment\n\nstrategy: sparse\n");
+  EXPECT_NE(strategy.find("test.yaml:3:"), std::string::npos) << strategy;
+  // Validated with the anchor's section, not later without a file.
+  const std::string sigma = errorOf("anchor:\n  mode: gt-first\n  first_pose_sigma_m: 0\n");
+  EXPECT_NE(sigma.find("test.yaml:3:"), std::string::npos) << sigma;
+}
+
+TEST(StrategyConfig, RejectsAComplexKeyWithItsLine) {
+  const std::string error = errorOf("gate:\n  ? [a, b]\n  : 1\n");
+  EXPECT_NE(error.find("test.yaml:2: a key must be a plain name"), std::string::npos) << error;
+}
+
 TEST(StrategyConfig, RejectsAKeyGivenTwice) {
   // yaml-cpp keeps the first of two equal keys; the user meant one of them.
   const std::string section = errorOf(
@@ -98,7 +117,13 @@ TEST(StrategyConfig, RejectsAKeyGivenTwice) {
 TEST(StrategyConfig, RejectsMalformedYamlWithItsLine) {
   const std::string error = errorOf("strategy: dense\nturning: [1, 2\n");
   EXPECT_NE(error.find("test.yaml:"), std::string::npos) << error;
-  EXPECT_THROW(loadFusionConfig("/nonexistent/config.yaml"), Error);
+  try {
+    loadFusionConfig("/nonexistent/config.yaml");
+    FAIL() << "no exception";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("No such file"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(loadFusionConfig(::testing::TempDir()), Error);  // a directory
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 lcl_add_test(lcl_io_tests
   SOURCES
     atomic_file_test.cpp
+    output_files_test.cpp
     g2o_errors_test.cpp
     g2o_information_test.cpp
     g2o_roundtrip_test.cpp

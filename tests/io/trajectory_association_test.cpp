@@ -118,5 +118,21 @@ TEST(LoopClosures, RejectsBadLines) {
   EXPECT_TRUE(readLoopClosures(writeTempFile("l7.g2o", "")).empty());
 }
 
+TEST(LoopClosures, KeepTheirLineAndNameTheColumnOfABadNumber) {
+  const std::string info = " 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 1\n";
+  const std::vector<LoopClosure> loops = readLoopClosures(
+      writeTempFile("l8.g2o", "# header\n\nEDGE_SE3:QUAT 1 2 0 0 0 0 0 0 1" + info));
+  ASSERT_EQ(loops.size(), 1u);
+  EXPECT_EQ(loops[0].line, 3u);
+  try {
+    readLoopClosures(writeTempFile("l9.g2o", "EDGE_SE3:QUAT 1 2 0 0 nan 0 0 0 1" + info));
+    FAIL() << "no ParseError";
+  } catch (const ParseError& e) {
+    // Fields: tag, i, j, x, y, z: the NaN is the sixth.
+    EXPECT_NE(std::string(e.what()).find("l9.g2o:1: column 6 'nan'"), std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace lcl::io

@@ -217,6 +217,46 @@ TEST(TrajectoryFormats, RejectsKittiTimesOfWrongCountAndNonRotation) {
             std::string::npos);
 }
 
+TEST(TrajectoryFormats, RejectsAReflectionNamingItsDeterminant) {
+  const std::string message =
+      parseErrorOf(writeTempFile("mirror.kitti", "1 0 0 0 0 1 0 0 0 0 -1 0\n"));
+  EXPECT_NE(message.find("mirror.kitti:1:"), std::string::npos) << message;
+  EXPECT_NE(message.find("det R = -1"), std::string::npos) << message;
+}
+
+TEST(TrajectoryFormats, RejectsPositionsBeyondAnyMap) {
+  const std::string message =
+      parseErrorOf(writeTempFile("far.tum", "0 0 0 0 0 0 0 1\n0.1 1e20 0 0 0 0 0 1\n"));
+  EXPECT_NE(message.find("far.tum:2:"), std::string::npos) << message;
+  EXPECT_NE(message.find("1e+20"), std::string::npos) << message;
+  // Coordinates of a UTM map are fine.
+  EXPECT_EQ(readTrajectory(writeTempFile("utm.tum", "0 4.5e6 5.4e6 30 0 0 0 1\n")).size(), 1u);
+}
+
+TEST(TrajectoryFormats, SkipsAByteOrderMark) {
+  const Trajectory t = readTrajectory(writeTempFile("bom.tum",
+                                                    "\xEF\xBB\xBF"
+                                                    "0 1 2 3 0 0 0 1\n"));
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_DOUBLE_EQ(t[0].T_world_body.translation().x(), 1.0);
+}
+
+TEST(TrajectoryFormats, ADirectoryIsAnErrorNamingIt) {
+  try {
+    readTrajectory(::testing::TempDir());
+    FAIL() << "no exception";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
+  }
+}
+
+TEST(TrajectoryFormats, QuotesBinaryAndLongTokensShortAndPrintable) {
+  const std::string message = parseErrorOf(
+      writeTempFile("binary.tum", "0 1 2 3 0 0 0 \x01" + std::string(5000, 'x') + "\n"));
+  EXPECT_NE(message.find("\\x01"), std::string::npos) << message;
+  EXPECT_LT(message.size(), 400u);
+}
+
 TEST(TrajectoryFormats, RejectsBadOptionsAndAutoWriter) {
   TrajectoryReadOptions options;
   options.kitti_frame_period_s = 0.0;

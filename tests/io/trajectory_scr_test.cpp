@@ -82,6 +82,12 @@ TEST(ScrPoses, RejectsBadStatisticsAndColumns) {
   EXPECT_NE(scrErrorOf(writeTempFile("q.scr", "0 0 0 0 0 0 0 0.5\n")).find("quaternion"),
             std::string::npos);
   EXPECT_THROW(readScrPoses(writeTempFile("z.scr", "")), ParseError);
+  // num_points goes into an int downstream: above 2^31 - 1 it is an error, not a wrap-around.
+  EXPECT_NE(scrErrorOf(writeTempFile("p.scr", "0 0 0 0 0 0 0 1 0.5 0.1 3000000000\n"))
+                .find("p.scr:1: num_points 3000000000"),
+            std::string::npos);
+  EXPECT_NE(scrErrorOf(writeTempFile("f.scr", "0 0 0 1e300 0 0 0 1\n")).find("f.scr:1: position"),
+            std::string::npos);
 }
 
 struct SglocFixture {

@@ -3,6 +3,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -41,14 +44,16 @@ class SectionReader {
     }
   }
 
-  /// Runs `validate`, turning its InvalidArgument into a ParseError at this section.
+  /// Runs `validate`, turning its InvalidArgument into a ParseError at the line of the key
+  /// its message names (the section's line if it names none given in the file).
   template <class F>
   void validate(F&& validate_fn) {
     try {
       validate_fn();
     } catch (const InvalidArgument& e) {
-      fail(node_, "section '" + (section_.empty() ? std::string("top level") : section_) +
-                      "': " + e.what());
+      fail(nodeNamedIn(e.what()), "section '" +
+                                      (section_.empty() ? std::string("top level") : section_) +
+                                      "': " + e.what());
     }
   }
 
@@ -58,6 +63,7 @@ class SectionReader {
     if (!node_) return;
     std::vector<std::pair<std::string, YAML::Mark>> seen;
     for (const auto& entry : node_) {
+      if (!entry.first.IsScalar()) fail(entry.first, "a key must be a plain name");
       const std::string key = entry.first.as<std::string>();
       const auto first =
           std::find_if(seen.begin(), seen.end(), [&key](const auto& s) { return s.first == key; });
@@ -83,6 +89,15 @@ class SectionReader {
   }
   std::string qualified(const char* key) const {
     return section_.empty() ? std::string(key) : section_ + "." + key;
+  }
+  /// The value of the longest key of this section that `message` mentions, or the section.
+  YAML::Node nodeNamedIn(const std::string& message) const {
+    const std::string* best = nullptr;
+    for (const std::string& key : known_) {
+      if (!node_ || !node_[key] || message.find(key) == std::string::npos) continue;
+      if (!best || key.size() > best->size()) best = &key;
+    }
+    return best ? node_[*best] : node_;
   }
   [[noreturn]] void fail(const YAML::Node& node, const std::string& problem) const {
     const YAML::Mark mark = node ? node.Mark() : YAML::Mark::null_mark();
@@ -149,17 +164,11 @@ void FusionConfig::validate() const {
   fusion.validate();
 }
 
-FusionConfig parseFusionConfig(const std::string& yaml_text, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    throw ParseError(source, static_cast<std::size_t>(e.mark.line + 1), e.msg);
-  }
-  FusionConfig c;
-  if (!root || root.IsNull()) return c;
-  if (!root.IsMap()) throw ParseError(source, 1, "the configuration must be a YAML mapping");
+namespace {
 
+/// Every section of a configuration whose root is a mapping.
+FusionConfig readSections(const std::string& source, const YAML::Node& root) {
+  FusionConfig c;
   SectionReader top(source, root, "");
   std::string strategy = toString(c.strategy);
   top.read("strategy", strategy);
@@ -211,7 +220,7 @@ FusionConfig parseFusionConfig(const std::string& yaml_text, const std::string& 
       throw InvalidArgument("mode must be 'estimate' or 'gt-first', got '" + mode + "'");
     }
     f.anchor_mode = mode == "estimate" ? AnchorMode::kEstimate : AnchorMode::kGroundTruthFirst;
-    f.anchor.validate();
+    f.validateAnchor();
   });
 
   SectionReader interval(source, root, "interval");
@@ -278,9 +287,34 @@ FusionConfig parseFusionConfig(const std::string& yaml_text, const std::string& 
   return c;
 }
 
+}  // namespace
+
+FusionConfig parseFusionConfig(const std::string& yaml_text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw ParseError(source, static_cast<std::size_t>(e.mark.line + 1), e.msg);
+  }
+  if (!root || root.IsNull()) return FusionConfig{};
+  if (!root.IsMap()) throw ParseError(source, 1, "the configuration must be a YAML mapping");
+  try {
+    return readSections(source, root);
+  } catch (const YAML::Exception& e) {  // what the section readers do not name themselves
+    throw ParseError(source, e.mark.is_null() ? 0 : static_cast<std::size_t>(e.mark.line + 1),
+                     e.msg);
+  }
+}
+
 FusionConfig loadFusionConfig(const std::string& path) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) {
+    throw Error("cannot read configuration file '" + path + "': it is a directory");
+  }
   std::ifstream in(path);
-  if (!in) throw Error("cannot read configuration file '" + path + "'");
+  if (!in) {
+    throw Error("cannot read configuration file '" + path + "': " + std::strerror(errno));
+  }
   std::ostringstream text;
   text << in.rdbuf();
   return parseFusionConfig(text.str(), path);

@@ -54,11 +54,31 @@ class NumericalError : public Error {
   using Error::Error;
 };
 
-/// Malformed input file. The message reads `file:line: problem`.
+/// `text` fit for a one-line message: control bytes as `\xNN`, cut after `max_bytes` bytes
+/// with "...". Problems quote the input's tokens, which may be binary or very long.
+inline std::string printableExcerpt(const std::string& text, std::size_t max_bytes = 240) {
+  static const char* const kHex = "0123456789abcdef";
+  std::string out;
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    if (out.size() >= max_bytes) return out + "...";
+    const auto c = static_cast<unsigned char>(text[k]);
+    if (c < 0x20 || c == 0x7f) {
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  return out;
+}
+
+/// Malformed input file. The message reads `file:line: problem`, the problem made printable
+/// and at most a few hundred bytes long (printableExcerpt).
 class ParseError : public Error {
  public:
   ParseError(std::string file, std::size_t line, const std::string& problem)
-      : Error(file + ":" + std::to_string(line) + ": " + problem),
+      : Error(file + ":" + std::to_string(line) + ": " + printableExcerpt(problem)),
         file_(std::move(file)),
         line_(line) {}
   const std::string& file() const { return file_; }

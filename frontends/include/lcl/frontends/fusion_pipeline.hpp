@@ -98,6 +98,8 @@ struct FusionParams {
   int log_every_frames = 1000;
   /// Throws InvalidArgument naming the first bad parameter and its value.
   void validate() const;
+  /// The part of validate() for the anchor: `anchor` and the first-pose sigmas.
+  void validateAnchor() const;
 };
 
 /// Returns the SCR pose of a frame (called at most once per frame); nullopt if none.

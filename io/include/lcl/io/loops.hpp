@@ -26,6 +26,8 @@ struct LoopClosure {
   SE3 T_i_j;
   /// Information over lcl's [omega; v] tangent of the between residual.
   Matrix6 information = Matrix6::Identity();
+  /// Line of the file it was read from (1-based; 0 if not read from a file).
+  std::size_t line = 0;
 };
 
 /// Reads every `EDGE_SE3:QUAT` of `path`. Throws ParseError `file:line: problem` (bad count,

@@ -2,12 +2,14 @@
 /// @file trajectory.hpp
 /// Timestamped pose sequences and their text formats (docs/formats.md):
 ///
-/// | format   | one line                                   | time                     |
-/// | -------- | ------------------------------------------ | ------------------------ |
-/// | TUM      | `t tx ty tz qx qy qz qw`                   | seconds                  |
-/// | KITTI    | 12 numbers, row-major top 3x4 of `T_world_body` | frame index * period, or a times
-/// file | | NCLT     | `utime,x,y,z,roll,pitch,yaw` (comma separated) | microseconds           | |
-/// HeLiPR   | `time_ns x y z qx qy qz qw`                | integer nanoseconds      |
+// clang-format off
+/// | format   | one line                                        | time                        |
+/// | -------- | ----------------------------------------------- | --------------------------- |
+/// | TUM      | `t tx ty tz qx qy qz qw`                        | seconds                     |
+/// | KITTI    | 12 numbers, row-major top 3x4 of `T_world_body` | index * period, or a file   |
+/// | NCLT     | `utime,x,y,z,roll,pitch,yaw` (comma separated)  | microseconds                |
+/// | HeLiPR   | `time_ns x y z qx qy qz qw`                     | integer nanoseconds         |
+// clang-format on
 ///
 /// Every pose read is `T_world_body` (maps body points into the world frame of the file).
 /// NCLT rotations are `R = Rz(yaw) Ry(pitch) Rx(roll)`. Readers are strict: wrong column
@@ -15,7 +17,8 @@
 /// `quaternion_tolerance`, a timestamp smaller than the previous one or a file with no pose
 /// throw `lcl::ParseError` (`file:line: problem`); a file that cannot be opened throws
 /// `lcl::Error`. Blank lines and lines starting with `#` are skipped. Quaternions within the
-/// tolerance are normalized (PIN-SLAM's TUM files keep only 4 decimals).
+/// tolerance are normalized (PIN-SLAM's TUM files keep only 4 decimals). A coordinate beyond
+/// 1e8 m is an error too (corrupt input), and a UTF-8 byte order mark is skipped.
 /// Writers use 17 significant digits and write atomically (atomic_file.hpp).
 
 #include <cstddef>

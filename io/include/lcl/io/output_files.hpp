@@ -1,0 +1,47 @@
+#pragma once
+/// @file output_files.hpp
+/// Several output files replaced together, all or none: each is first written completely to a
+/// staged path beside its target (same directory, same extension, so writers that pick a format
+/// by extension still work), and commit() moves them into place only once every one exists.
+/// A target replaced before a later move fails gets its previous content back.
+///
+///     OutputFiles out;
+///     writeTrajectory(out.stage("run/fused.tum"), fused, TrajectoryFormat::kTum);
+///     writeJsonFile(out.stage("run/metrics.json"), json);
+///     out.commit();  // without it (an exception on the way) the staged files are removed
+
+#include <string>
+#include <vector>
+
+namespace lcl::io {
+
+class OutputFiles {
+ public:
+  OutputFiles() = default;
+  ~OutputFiles();
+  OutputFiles(const OutputFiles&) = delete;
+  OutputFiles& operator=(const OutputFiles&) = delete;
+
+  /// The path to write `target`'s new content to: `<dir>/.lcl-staged-<name>`.
+  std::string stage(const std::string& target);
+
+  /// Moves every staged file onto its target. Throws lcl::Error naming the path and the
+  /// reason, with every target as before the call, if a staged file is missing, a target is a
+  /// directory, or a move fails.
+  void commit();
+
+ private:
+  struct Entry {
+    std::string target;
+    std::string staged;
+    std::string backup;  // the previous target during commit()
+  };
+  std::vector<Entry> entries_;
+  bool committed_ = false;
+};
+
+/// Creates `path` (and its parents) if needed and checks that it is a directory this process
+/// can write to, so that a long run fails before it starts. Throws lcl::Error otherwise.
+void prepareOutputDirectory(const std::string& path);
+
+}  // namespace lcl::io

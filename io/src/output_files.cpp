@@ -1,0 +1,95 @@
+#include "lcl/io/output_files.hpp"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <system_error>
+
+#include "lcl/core/exceptions.hpp"
+
+namespace lcl::io {
+namespace fs = std::filesystem;
+namespace {
+
+std::string besideWithPrefix(const std::string& target, const char* prefix) {
+  const fs::path path(target);
+  return (path.parent_path() / (prefix + path.filename().string())).string();
+}
+
+[[noreturn]] void throwIoError(const std::string& what, const std::string& path, int error) {
+  throw Error("cannot " + what + " '" + path + "': " + std::strerror(error));
+}
+
+}  // namespace
+
+OutputFiles::~OutputFiles() {
+  if (committed_) return;
+  for (const Entry& entry : entries_) std::remove(entry.staged.c_str());
+}
+
+std::string OutputFiles::stage(const std::string& target) {
+  Entry entry;
+  entry.target = target;
+  entry.staged = besideWithPrefix(target, ".lcl-staged-");
+  entry.backup = besideWithPrefix(target, ".lcl-previous-");
+  entries_.push_back(entry);
+  return entry.staged;
+}
+
+void OutputFiles::commit() {
+  for (const Entry& entry : entries_) {
+    std::error_code error;
+    if (!fs::is_regular_file(entry.staged, error)) {
+      throw Error("cannot replace '" + entry.target + "': its new content was not written");
+    }
+    if (fs::is_directory(entry.target, error)) {
+      throw Error("cannot replace '" + entry.target + "': it is a directory");
+    }
+  }
+  // Each target is moved aside, then the staged file onto it; a failure undoes the moves made.
+  std::vector<bool> had_previous(entries_.size(), false);
+  std::size_t done = 0;
+  auto undo = [&]() {
+    for (std::size_t k = done + 1; k-- > 0;) {
+      const Entry& entry = entries_[k];
+      if (k < done) std::rename(entry.target.c_str(), entry.staged.c_str());
+      if (had_previous[k]) std::rename(entry.backup.c_str(), entry.target.c_str());
+    }
+  };
+  for (; done < entries_.size(); ++done) {
+    const Entry& entry = entries_[done];
+    std::error_code error;
+    if (fs::exists(entry.target, error)) {
+      if (std::rename(entry.target.c_str(), entry.backup.c_str()) != 0) {
+        const int code = errno;
+        undo();
+        throwIoError("move aside", entry.target, code);
+      }
+      had_previous[done] = true;
+    }
+    if (std::rename(entry.staged.c_str(), entry.target.c_str()) != 0) {
+      const int code = errno;
+      undo();
+      throwIoError("rename onto", entry.target, code);
+    }
+  }
+  committed_ = true;
+  for (std::size_t k = 0; k < entries_.size(); ++k) {
+    if (had_previous[k]) std::remove(entries_[k].backup.c_str());
+  }
+}
+
+void prepareOutputDirectory(const std::string& path) {
+  std::error_code error;
+  fs::create_directories(path, error);
+  if (!fs::is_directory(path)) {
+    throw Error("cannot use '" + path + "' as the output directory: " +
+                (error ? error.message() : std::string("it is not a directory")));
+  }
+  if (::access(path.c_str(), W_OK | X_OK) != 0) throwIoError("write into", path, errno);
+}
+
+}  // namespace lcl::io
