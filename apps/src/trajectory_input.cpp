@@ -9,16 +9,14 @@ LoadedTrajectory loadTrajectory(const std::string& path, const std::string& form
   io::TrajectoryReadOptions options;
   options.format = io::parseTrajectoryFormat(format);
   options.kitti_times_path = times;
-  if (options.format == io::TrajectoryFormat::kAuto) {
-    options.format = io::detectTrajectoryFormat(path);
-  }
-  if (!times.empty() && options.format != io::TrajectoryFormat::kKitti) {
-    throw InvalidArgument(option + " applies to KITTI pose files only; '" + path + "' is " +
-                          io::toString(options.format));
-  }
   LoadedTrajectory loaded;
-  loaded.poses = io::readTrajectory(path, options);
-  loaded.has_real_times = options.format != io::TrajectoryFormat::kKitti || !times.empty();
+  io::TrajectoryFormat format_read = options.format;
+  loaded.poses = io::readTrajectory(path, options, &format_read);  // read once: pipes work
+  if (!times.empty() && format_read != io::TrajectoryFormat::kKitti) {
+    throw InvalidArgument(option + " applies to KITTI pose files only; '" + path + "' is " +
+                          io::toString(format_read));
+  }
+  loaded.has_real_times = format_read != io::TrajectoryFormat::kKitti || !times.empty();
   return loaded;
 }
 

@@ -156,13 +156,15 @@ TrajectoryFormat detectTrajectoryFormat(const std::string& path) {
   return detectFromLine(path, lines.front());
 }
 
-Trajectory readTrajectory(const std::string& path, const TrajectoryReadOptions& options) {
+Trajectory readTrajectory(const std::string& path, const TrajectoryReadOptions& options,
+                          TrajectoryFormat* format_read) {
   options.validate();
   const std::vector<DataLine> lines = detail::readDataLines(path);
   detail::checkNotEmpty(path, lines);
   const TrajectoryFormat format = options.format == TrajectoryFormat::kAuto
                                       ? detectFromLine(path, lines.front())
                                       : options.format;
+  if (format_read) *format_read = format;
   Trajectory trajectory;
   trajectory.reserve(lines.size());
   for (const DataLine& line : lines) {

@@ -2,7 +2,12 @@
 // detection and every rejected input.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <thread>
 
 #include "lcl/core/exceptions.hpp"
 #include "lcl/io/nclt.hpp"
@@ -239,6 +244,20 @@ TEST(TrajectoryFormats, SkipsAByteOrderMark) {
                                                     "0 1 2 3 0 0 0 1\n"));
   ASSERT_EQ(t.size(), 1u);
   EXPECT_DOUBLE_EQ(t[0].T_world_body.translation().x(), 1.0);
+}
+
+TEST(TrajectoryFormats, ReadsAPipeWithAutoDetection) {
+  // A pipe can be read once only (`lcl eval --est <(...)`): detection must not read it first.
+  const std::string fifo = tempPath("pipe.tum");
+  std::remove(fifo.c_str());
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::thread writer([&fifo] { std::ofstream(fifo) << "0 1 2 3 0 0 0 1\n0.1 2 2 3 0 0 0 1\n"; });
+  TrajectoryFormat format = TrajectoryFormat::kAuto;
+  const Trajectory t = readTrajectory(fifo, {}, &format);
+  writer.join();
+  std::remove(fifo.c_str());
+  EXPECT_EQ(t.size(), 2u);
+  EXPECT_EQ(format, TrajectoryFormat::kTum);
 }
 
 TEST(TrajectoryFormats, ADirectoryIsAnErrorNamingIt) {

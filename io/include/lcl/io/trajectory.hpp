@@ -71,8 +71,10 @@ struct TrajectoryReadOptions {
 TrajectoryFormat detectTrajectoryFormat(const std::string& path);
 
 /// Reads `path` (see the file comment). A TUM file may carry the 3 SCR fit columns
-/// (scr_poses.hpp); they are ignored here.
-Trajectory readTrajectory(const std::string& path, const TrajectoryReadOptions& options = {});
+/// (scr_poses.hpp); they are ignored here. `format_read`, if given, receives the format read
+/// (the one detected for kAuto). The file is read once, so `path` may be a pipe.
+Trajectory readTrajectory(const std::string& path, const TrajectoryReadOptions& options = {},
+                          TrajectoryFormat* format_read = nullptr);
 
 /// Writes `trajectory` in `format` (not kAuto) to `path`, 17 significant digits, atomically.
 /// KITTI drops the times (write them separately with writeTimes if needed); HeLiPR rounds
