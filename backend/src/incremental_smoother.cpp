@@ -369,6 +369,9 @@ UpdateResult IncrementalSmoother::update(const std::vector<FactorPtr>& new_facto
         s.nodes[move.position].relinearize_candidate = true;
         s.candidates.push_back(move.position);
       }
+      // Not tried again before the fill has grown as much once more: each try rebuilds the
+      // whole factor.
+      s.fill_at_last_order = s.fill();
     }
   }
   result.variables_relinearized = moved.size();

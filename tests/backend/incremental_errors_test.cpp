@@ -158,6 +158,55 @@ TEST(IncrementalSmoother, ForeignExceptionInAReorderLeavesItToTheStep) {
   EXPECT_EQ(smoother.marginalCovariance(Key(39)), covariance);
 }
 
+/// A prior that throws from its third linearization on: the first two are the update's check
+/// and its accumulation; only a reorder, which relinearizes every factor, comes back to it.
+class PriorThrowingOnRebuild final : public Factor {
+ public:
+  PriorThrowingOnRebuild(Key key, const SE3& at, int* linearizations)
+      : Factor({key}),
+        prior_(std::make_shared<PriorFactor>(key, at, NoiseModel::Isotropic(6, 1.0))),
+        linearizations_(linearizations) {}
+  int dim() const override { return 6; }
+  double error(const Values& values) const override { return prior_->error(values); }
+  void linearize(const Values& values, LinearizedFactor& out) const override {
+    if (++*linearizations_ > 2) throw std::domain_error("rebuild");
+    prior_->linearize(values, out);
+  }
+
+ private:
+  FactorPtr prior_;
+  int* linearizations_;
+};
+
+TEST(IncrementalSmoother, AFailedReorderIsNotRetriedAtEveryStep) {
+  const auto g = testing::makeLoopGraph(40, 3);
+  IncrementalSmootherParams params;
+  params.relinearize_skip = 3;
+  params.fill_growth_for_reorder = 1.05;
+  IncrementalSmoother smoother(params);
+  int linearizations = 0;
+  std::vector<FactorPtr> first = g.anchors;
+  first.insert(first.end(), g.factors.begin(), g.factors.end() - 1);
+  first.push_back(
+      std::make_shared<PriorThrowingOnRebuild>(Key(0), g.initial.at<SE3>(Key(0)), &linearizations));
+  smoother.update(first, g.initial);
+  const UpdateResult closing = smoother.update({g.factors.back()}, Values());  // reorder due
+  EXPECT_FALSE(closing.reordered);
+  ASSERT_EQ(linearizations, 3);  // one rebuild tried and given up
+  // Odometry alone barely grows the fill: three more steps, and no new rebuild.
+  SE3 last = g.initial.at<SE3>(Key(39));
+  const SE3 step = SE3::Exp((Vector6() << 0, 0, 0.01, 1, 0, 0).finished());
+  for (int i = 40; i < 49; ++i) {
+    Values next;
+    last = last * step;
+    next.insert(Key(i), last);
+    EXPECT_FALSE(
+        smoother.update({std::make_shared<BetweenFactor>(Key(i - 1), Key(i), step, kOdo)}, next)
+            .reordered);
+  }
+  EXPECT_EQ(linearizations, 3);
+}
+
 TEST(IncrementalSmoother, EstimateOfUnknownKeyOrWrongType) {
   IncrementalSmoother smoother;
   EXPECT_THROW(smoother.estimate<SE3>(Key(1)), KeyNotFound);
