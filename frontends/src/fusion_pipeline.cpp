@@ -1,5 +1,6 @@
 #include "lcl/frontends/fusion_pipeline.hpp"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <chrono>
 #include <deque>
@@ -35,6 +36,10 @@ struct PriorRecord {
   Matrix6 covariance;
   std::optional<FactorId> id;  // known after the update that adds it
 };
+
+bool isFinite(const SE3& T) {
+  return T.translation().allFinite() && T.quaternion().coeffs().allFinite();
+}
 
 struct PendingLoop {
   std::size_t i, j;
@@ -76,6 +81,7 @@ struct FusionPipeline::Impl final : FrameAccess {
   std::deque<PriorRecord> records;
   std::size_t records_offset = 0;  // records popped from the front so far
   std::vector<PendingLoop> loops;
+  std::vector<PendingLoop> loops_in_flight;  // taken from `loops` for the update being made
   std::map<std::string, std::size_t> rejections;
   FusionSummary summary;
 
@@ -119,6 +125,7 @@ struct FusionPipeline::Impl final : FrameAccess {
       slot.queried = true;
       slot.measurement = scr_source(i);
       ++summary.scr_queries;
+      if (slot.measurement) dropIfInvalid(i, slot.measurement);
     }
     return slot.measurement;
   }
@@ -139,6 +146,24 @@ struct FusionPipeline::Impl final : FrameAccess {
   mutable std::optional<Matrix6> newest_marginal;  // reset by every update
   Matrix6 scrCovariance(const ScrMeasurement& m) const override {
     return m.fit ? covariance_model.covariance(m.T_world_body, *m.fit) : fixed_scr_covariance;
+  }
+
+  /// A localizer's failure, not a reason to stop: an SCR pose that is not finite, or fit
+  /// statistics out of range, count as no pose for frame i.
+  void dropIfInvalid(std::size_t i, std::optional<ScrMeasurement>& measurement) const {
+    const ScrMeasurement& m = *measurement;
+    std::string problem;
+    if (!isFinite(m.T_world_body)) problem = "the pose is not finite";
+    if (problem.empty() && m.fit) {
+      try {
+        m.fit->validate();
+      } catch (const InvalidArgument& e) {
+        problem = e.what();
+      }
+    }
+    if (problem.empty()) return;
+    log("frame " + std::to_string(i) + ": SCR measurement ignored: " + problem);
+    measurement.reset();
   }
 
   // --- steps -------------------------------------------------------------------------------
@@ -201,16 +226,27 @@ struct FusionPipeline::Impl final : FrameAccess {
           X(it->i), X(it->j), it->T_i_j, NoiseModel::FromInformation(it->information),
           loop_kernel));
       ++summary.loop_closures;
+      loops_in_flight.push_back(*it);
       it = loops.erase(it);
     }
   }
 
-  /// One smoother update with everything pending plus `extra` factors and `values`.
+  /// One smoother update with everything pending plus `extra` factors and `values`. If the
+  /// smoother throws (and so is unchanged), the priors, removals and loops stay queued.
   void flushUpdate(std::vector<FactorPtr> extra, const Values& values) {
     const std::size_t num_priors = pending_factors.size();
-    std::vector<FactorPtr> factors = std::move(pending_factors);
+    std::vector<FactorPtr> factors = pending_factors;
     factors.insert(factors.end(), extra.begin(), extra.end());
-    const backend::UpdateResult result = smoother.update(factors, values, pending_removals);
+    backend::UpdateResult result;
+    try {
+      result = smoother.update(factors, values, pending_removals);
+    } catch (...) {
+      summary.loop_closures -= loops_in_flight.size();
+      loops.insert(loops.end(), loops_in_flight.begin(), loops_in_flight.end());
+      loops_in_flight.clear();
+      throw;
+    }
+    loops_in_flight.clear();
     newest_marginal.reset();
     for (std::size_t k = 0; k < num_priors; ++k) {
       records[pending_records[k] - records_offset].id = result.new_factor_ids[k];
@@ -325,8 +361,15 @@ void FusionPipeline::setLogger(Logger logger) { impl_->logger = std::move(logger
 
 void FusionPipeline::addLoopClosure(std::size_t i, std::size_t j, const SE3& T_i_j,
                                     const Matrix6& information) {
-  if (i == j) {
-    throw InvalidArgument("loop closure between frame " + std::to_string(i) + " and itself");
+  const std::string name =
+      "FusionPipeline::addLoopClosure(" + std::to_string(i) + ", " + std::to_string(j) + "): ";
+  if (i == j) throw InvalidArgument(name + "a loop closure between a frame and itself");
+  if (!isFinite(T_i_j)) throw InvalidArgument(name + "the pose is not finite");
+  const bool symmetric = (information - information.transpose()).cwiseAbs().maxCoeff() <=
+                         1e-9 * information.cwiseAbs().maxCoeff();
+  if (!information.allFinite() || !symmetric ||
+      Eigen::LLT<Matrix6>(information).info() != Eigen::Success) {
+    throw InvalidArgument(name + "the information is not finite, symmetric, positive definite");
   }
   impl_->loops.push_back({i, j, T_i_j, information});
 }
@@ -334,6 +377,10 @@ void FusionPipeline::addLoopClosure(std::size_t i, std::size_t j, const SE3& T_i
 void FusionPipeline::addFrame(const SE3& T_odom_body) {
   const Clock::time_point start = Clock::now();
   Impl& s = *impl_;
+  if (!isFinite(T_odom_body)) {
+    throw InvalidArgument("FusionPipeline::addFrame: the pose of frame " +
+                          std::to_string(s.slam.size()) + " is not finite");
+  }
   s.slam.push_back(T_odom_body);
   s.scr_slots.emplace_back();
   s.has_prior.push_back(false);
@@ -360,7 +407,16 @@ FusionResult FusionPipeline::finish() {
                 " SCR samples never agreed); try --anchor gt-first or looser anchor tolerances");
   }
   for (const StrategyDecision& decision : s.strategy.finish(s)) s.handle(decision);
-  if (!s.pending_factors.empty() || !s.pending_removals.empty()) s.flushUpdate({}, Values());
+  std::vector<FactorPtr> late_loops;  // given after both of their frames
+  if (s.processed > 0) s.addReadyLoops(s.processed - 1, late_loops);
+  if (!s.loops.empty()) {
+    s.log("finish: " + std::to_string(s.loops.size()) +
+          " loop closure(s) name a frame that never arrived; not applied");
+  }
+  s.summary.loop_closures_unused = s.loops.size();
+  if (!s.pending_factors.empty() || !s.pending_removals.empty() || !late_loops.empty()) {
+    s.flushUpdate(std::move(late_loops), Values());
+  }
   FusionResult result;
   const Values estimate = s.smoother.estimate();
   result.T_world_body.reserve(s.processed);

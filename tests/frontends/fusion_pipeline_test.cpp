@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "lcl/frontends/fusion_pipeline.hpp"
 #include "lcl/frontends/strategies/strategy_config.hpp"
@@ -124,47 +127,142 @@ TEST(FusionPipeline, AnchorEstimateIsRobustToWrongFirstScrPoses) {
       << result.summary.T_world_odom << " priors " << result.summary.scr_priors_inserted;
 }
 
-TEST(FusionPipeline, ALoopClosureRemovesTheDriftAroundTheLoop) {
-  // A closed square, 4 x 100 frames at 1 m with four 90-degree left turns, back at the start.
-  // SLAM only (strategy none, ground-truth anchor); the loop closure ties the last frame to the
-  // first with the true relative pose (1 cm / 0.01 rad), given before the frames arrive. The
-  // drift (about 8 m at the end) is 800 sigmas of the loop's own noise: the pipeline's Huber
-  // kernel still closes it (LoopClosureFactor's Cauchy default left it at 4.3 m).
-  const std::size_t n = 401;
-  std::vector<double> yaw_rate(n, 0.0);
-  for (std::size_t corner : {100, 200, 300, 400}) {
-    for (std::size_t j = corner - 10; j < corner; ++j) yaw_rate[j] = M_PI / 20;
-  }
-  std::vector<SE3> gt = SyntheticStream::drive(n, 1.0, yaw_rate);
-  ASSERT_LT(gt.back().translation().norm(), 5.0);  // closed up to the corner arcs
-  std::vector<SE3> slam{SE3()};
-  Vector6 drift;
-  drift << 0, 0, 0.0003, 0.004, 0, 0;
-  for (std::size_t i = 1; i < n; ++i)
-    slam.push_back(slam.back() * gt[i - 1].between(gt[i]) * SE3::Exp(drift));
+/// A closed square, 4 x 100 frames at 1 m with four 90-degree left turns, back at the start,
+/// and a SLAM drifting about 8 m by the end. Fused with SLAM only (strategy none, ground-truth
+/// anchor) and optionally a loop closure from the last frame to the first with the true
+/// relative pose (1 cm / 0.01 rad).
+struct Square {
+  static constexpr std::size_t n = 401;
+  std::vector<SE3> gt, slam;
   FusionConfig config;
-  config.strategy = StrategyKind::kNone;
-  config.fusion.anchor_mode = AnchorMode::kGroundTruthFirst;
-  auto fuse = [&](bool with_loop) {
-    FusionPipeline pipeline(
+
+  Square() {
+    std::vector<double> yaw_rate(n, 0.0);
+    for (std::size_t corner : {100, 200, 300, 400}) {
+      for (std::size_t j = corner - 10; j < corner; ++j) yaw_rate[j] = M_PI / 20;
+    }
+    gt = SyntheticStream::drive(n, 1.0, yaw_rate);
+    slam = {SE3()};
+    Vector6 drift;
+    drift << 0, 0, 0.0003, 0.004, 0, 0;
+    for (std::size_t i = 1; i < n; ++i)
+      slam.push_back(slam.back() * gt[i - 1].between(gt[i]) * SE3::Exp(drift));
+    config.strategy = StrategyKind::kNone;
+    config.fusion.anchor_mode = AnchorMode::kGroundTruthFirst;
+  }
+  FusionPipeline pipeline() const {
+    return FusionPipeline(
         config.fusion, makeStrategy(config),
         [](std::size_t) { return std::optional<ScrMeasurement>(); }, gt[0]);
-    if (with_loop) {
-      pipeline.addLoopClosure(0, n - 1, gt[0].between(gt[n - 1]), Matrix6::Identity() * 1e4);
-    }
-    for (const SE3& T : slam) pipeline.addFrame(T);
-    return pipeline.finish();
-  };
-  const FusionResult open = fuse(false);
-  const FusionResult closed = fuse(true);
-  const double open_end = (open.T_world_body.back().translation() - gt.back().translation()).norm();
-  const double closed_end =
-      (closed.T_world_body.back().translation() - gt.back().translation()).norm();
-  EXPECT_GT(open_end, 5.0);
-  EXPECT_LT(closed_end, 0.1 * open_end);
-  EXPECT_LT(ate(closed.T_world_body, gt), 0.5 * ate(open.T_world_body, gt));
+  }
+  void addLoop(FusionPipeline& p) const {
+    p.addLoopClosure(0, n - 1, gt[0].between(gt[n - 1]), Matrix6::Identity() * 1e4);
+  }
+  double endError(const FusionResult& r) const {
+    return (r.T_world_body.back().translation() - gt.back().translation()).norm();
+  }
+};
+
+TEST(FusionPipeline, ALoopClosureRemovesTheDriftAroundTheLoop) {
+  // Given before the frames arrive. The drift is 800 sigmas of the loop's own noise: the
+  // pipeline's Huber kernel still closes it (LoopClosureFactor's Cauchy default left it at
+  // 4.3 m).
+  const Square sq;
+  ASSERT_LT(sq.gt.back().translation().norm(), 5.0);  // closed up to the corner arcs
+  FusionPipeline open_pipeline = sq.pipeline();
+  for (const SE3& T : sq.slam) open_pipeline.addFrame(T);
+  const FusionResult open = open_pipeline.finish();
+  FusionPipeline closed_pipeline = sq.pipeline();
+  sq.addLoop(closed_pipeline);
+  for (const SE3& T : sq.slam) closed_pipeline.addFrame(T);
+  const FusionResult closed = closed_pipeline.finish();
+  EXPECT_GT(sq.endError(open), 5.0);
+  EXPECT_LT(sq.endError(closed), 0.1 * sq.endError(open));
+  EXPECT_LT(ate(closed.T_world_body, sq.gt), 0.5 * ate(open.T_world_body, sq.gt));
   EXPECT_EQ(closed.summary.loop_closures, 1u);
   EXPECT_EQ(open.summary.loop_closures, 0u);
+}
+
+TEST(FusionPipeline, ALoopClosureGivenAfterItsFramesIsApplied) {
+  const Square sq;
+  FusionPipeline before = sq.pipeline();
+  sq.addLoop(before);
+  for (const SE3& T : sq.slam) before.addFrame(T);
+  FusionPipeline after = sq.pipeline();
+  for (const SE3& T : sq.slam) after.addFrame(T);
+  sq.addLoop(after);  // both frames are in: applied by finish()
+  const FusionResult a = before.finish();
+  const FusionResult b = after.finish();
+  EXPECT_EQ(b.summary.loop_closures, 1u);
+  EXPECT_LT(sq.endError(b), 0.1);
+  EXPECT_NEAR(sq.endError(b), sq.endError(a), 1e-3);
+}
+
+TEST(FusionPipeline, ALoopClosureNamingAFrameThatNeverArrivesIsCountedUnused) {
+  const Square sq;
+  FusionPipeline pipeline = sq.pipeline();
+  std::vector<std::string> lines;
+  pipeline.setLogger([&lines](const std::string& line) { lines.push_back(line); });
+  pipeline.addLoopClosure(0, 5000, SE3(), Matrix6::Identity());
+  for (const SE3& T : sq.slam) pipeline.addFrame(T);
+  const FusionResult r = pipeline.finish();
+  EXPECT_EQ(r.summary.loop_closures, 0u);
+  EXPECT_EQ(r.summary.loop_closures_unused, 1u);
+  ASSERT_FALSE(lines.empty());
+  EXPECT_NE(lines.back().find("never arrived"), std::string::npos) << lines.back();
+}
+
+TEST(FusionPipeline, RejectsBadLoopClosuresAndFramesAndCarriesOn) {
+  const Square sq;
+  FusionPipeline clean = sq.pipeline();
+  FusionPipeline dirty = sq.pipeline();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  Matrix6 indefinite = Matrix6::Identity();
+  indefinite(3, 3) = -1;
+  Matrix6 asymmetric = Matrix6::Identity();
+  asymmetric(0, 5) = 0.5;
+  EXPECT_THROW(dirty.addLoopClosure(2, 5, SE3(SO3(), Vector3(nan, 0, 0)), Matrix6::Identity()),
+               InvalidArgument);
+  EXPECT_THROW(dirty.addLoopClosure(2, 5, SE3(), indefinite), InvalidArgument);
+  EXPECT_THROW(dirty.addLoopClosure(2, 5, SE3(), asymmetric), InvalidArgument);
+  EXPECT_THROW(dirty.addLoopClosure(2, 5, SE3(), Matrix6::Identity() * nan), InvalidArgument);
+  EXPECT_THROW(dirty.addLoopClosure(3, 3, SE3(), Matrix6::Identity()), InvalidArgument);
+  for (std::size_t i = 0; i < sq.slam.size(); ++i) {
+    if (i == 7) {
+      EXPECT_THROW(dirty.addFrame(SE3(SO3(), Vector3(0, nan, 0))), InvalidArgument);
+    }
+    dirty.addFrame(sq.slam[i]);
+    clean.addFrame(sq.slam[i]);
+  }
+  const FusionResult a = clean.finish();
+  const FusionResult b = dirty.finish();
+  ASSERT_EQ(b.T_world_body.size(), sq.slam.size());
+  EXPECT_EQ(b.summary.loop_closures, 0u);
+  for (std::size_t i = 0; i < sq.slam.size(); ++i) {
+    EXPECT_TRUE(b.T_world_body[i].isApprox(a.T_world_body[i], 0.0)) << i;
+  }
+}
+
+TEST(FusionPipeline, AnScrPoseThatIsNotFiniteCountsAsMissing) {
+  Case c = makeCase(600, 0, 0);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t i = 200; i < 210; ++i) c.scr[i].T_world_body = SE3(SO3(), Vector3(nan, 0, 0));
+  c.scr[220].fit->inlier_ratio = nan;  // fit statistics out of range: the same
+  FusionConfig config;
+  FusionPipeline pipeline(config.fusion, makeStrategy(config),
+                          [&](std::size_t i) { return std::optional<ScrMeasurement>(c.scr[i]); });
+  std::size_t ignored = 0;
+  pipeline.setLogger([&ignored](const std::string& line) {
+    if (line.find("SCR measurement ignored") != std::string::npos) ++ignored;
+  });
+  for (const SE3& T : c.slam) pipeline.addFrame(T);
+  const FusionResult r = pipeline.finish();
+  EXPECT_EQ(ignored, 11u);
+  for (std::size_t frame : r.summary.prior_frames) {
+    EXPECT_FALSE(frame >= 200 && frame < 210) << frame;
+    EXPECT_NE(frame, 220u);
+  }
+  EXPECT_LT(ate(r.T_world_body, c.gt), 1.0);
 }
 
 TEST(FusionPipeline, GroundTruthAnchorNeedsTheFirstPose) {

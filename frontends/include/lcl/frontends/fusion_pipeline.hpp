@@ -115,6 +115,8 @@ struct FusionSummary {
   /// Candidates rejected, by filter name ("no_scr_pose" when SCR had no pose).
   std::vector<std::pair<std::string, std::size_t>> rejections;
   std::size_t loop_closures = 0;
+  /// Loop closures never applied: a frame they name did not arrive before finish().
+  std::size_t loop_closures_unused = 0;
   /// Frames whose SCR prior is in the graph at the end (inserted and not retracted).
   std::vector<std::size_t> prior_frames;
   /// T_world_odom used (estimated or from the ground truth).
@@ -145,10 +147,16 @@ class FusionPipeline {
   FusionPipeline& operator=(FusionPipeline&&) noexcept;
 
   void setLogger(Logger logger);
-  /// Loop closure `T_i_j` between frames i and j (information over [omega; v]); may be given
-  /// before the frames arrive. Throws InvalidArgument if i == j.
+  /// Loop closure `T_i_j` between frames i and j (information over [omega; v]), applied with
+  /// the update of the later frame, or with the next update if both frames are already in;
+  /// a loop naming a frame that never arrives is counted in `loop_closures_unused` and logged
+  /// by finish(). Throws InvalidArgument (nothing added) if i == j, the pose is not finite, or
+  /// the information is not finite, symmetric and positive definite.
   void addLoopClosure(std::size_t i, std::size_t j, const SE3& T_i_j, const Matrix6& information);
-  /// Frame `newest + 1` with its SLAM pose `T_odom_body`.
+  /// Frame `newest + 1` with its SLAM pose `T_odom_body`. Throws InvalidArgument (nothing added)
+  /// for a pose that is not finite. If the smoother's update throws, the exception passes
+  /// through with the smoother as before it; the frames not yet in it, their priors and loops
+  /// stay queued and go in with the next addFrame or finish().
   void addFrame(const SE3& T_odom_body);
   /// Decides the frames still pending, applies the last factors and returns the result.
   /// Throws lcl::Error if no anchor could be established over the whole stream.
