@@ -122,8 +122,9 @@ void validateUpdate(const IncrementalSmoother::State& s, const std::vector<Facto
                           " has no value (neither in the smoother nor in new_values)");
       }
     }
-    factor.linearize(local, lin);  // throws TypeMismatch for a wrong variable type
-    bool finite = lin.residual.allFinite() && lin.jacobians.size() == keys.size();
+    factor.linearize(local, lin);                 // throws TypeMismatch for a wrong variable type
+    checkLinearizationShape(factor, local, lin);  // the blocks go into fixed 6x6 storage
+    bool finite = lin.residual.allFinite();
     for (const MatrixX& J : lin.jacobians) finite = finite && J.allFinite();
     if (!finite) {
       throw NumericalError("IncrementalSmoother::update: " + factorName(f, factor) +

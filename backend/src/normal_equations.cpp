@@ -147,6 +147,7 @@ void NormalEquations::linearize(const Values& values) {
   g_.setZero();
   for (std::size_t f = 0; f < graph_.size(); ++f) {
     graph_[f]->linearize(values, linearized_[f]);
+    checkLinearizationShape(*graph_[f], values, linearized_[f]);
     if (!isFinite(linearized_[f])) {
       throw NumericalError("factor " + std::to_string(f) + " on " + keyList(graph_[f]->keys()) +
                            ": residual or Jacobian is not finite");

@@ -9,6 +9,34 @@ void Factor::print(std::ostream& os) const {
   for (Key key : keys_) os << ' ' << key;
 }
 
+void checkLinearizationShape(const Factor& factor, const Values& values,
+                             const LinearizedFactor& lin) {
+  const KeyVector& keys = factor.keys();
+  auto fail = [&keys](const std::string& problem) {
+    std::string names;
+    for (Key key : keys) names += " " + key.toString();
+    throw InvalidArgument("factor on" + names + ": " + problem);
+  };
+  const auto rows = static_cast<Eigen::Index>(factor.dim());
+  if (lin.residual.size() != rows) {
+    fail("linearize() gave a residual of " + std::to_string(lin.residual.size()) +
+         " entries, dim() is " + std::to_string(rows));
+  }
+  if (lin.jacobians.size() != keys.size()) {
+    fail("linearize() gave " + std::to_string(lin.jacobians.size()) + " Jacobian blocks for " +
+         std::to_string(keys.size()) + " keys");
+  }
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    const MatrixX& J = lin.jacobians[k];
+    const auto cols = static_cast<Eigen::Index>(tangentDim(values.valueAt(keys[k])));
+    if (J.rows() != rows || J.cols() != cols) {
+      fail("Jacobian block " + std::to_string(k) + " (" + keys[k].toString() + ") is " +
+           std::to_string(J.rows()) + "x" + std::to_string(J.cols()) + ", expected " +
+           std::to_string(rows) + "x" + std::to_string(cols));
+    }
+  }
+}
+
 NoiseModelFactor::NoiseModelFactor(KeyVector keys, NoiseModel noise_model)
     : Factor(std::move(keys)), noise_model_(std::move(noise_model)) {}
 

@@ -56,6 +56,17 @@ int tangentDim(const Value& value) {
   return std::visit([](const auto& x) { return Manifold<std::decay_t<decltype(x)>>::kDim; }, value);
 }
 
+template <class T>
+const char* typeNameOf() {
+  return TypeName<T>::value;
+}
+template const char* typeNameOf<SE3>();
+template const char* typeNameOf<SO3>();
+template const char* typeNameOf<Vector1>();
+template const char* typeNameOf<Vector2>();
+template const char* typeNameOf<Vector3>();
+template const char* typeNameOf<Vector6>();
+
 const char* typeName(const Value& value) {
   return std::visit([](const auto& x) { return TypeName<std::decay_t<decltype(x)>>::value; },
                     value);
@@ -147,7 +158,7 @@ std::size_t Values::dim() const {
 
 void Values::throwTypeMismatch(Key key, const char* wanted) const {
   throw TypeMismatch("variable " + key.toString() + " holds a " + typeName(valueAt(key)) +
-                     ", read as " + wanted);
+                     ", read as a " + wanted);
 }
 
 }  // namespace lcl

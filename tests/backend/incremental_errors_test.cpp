@@ -53,6 +53,25 @@ class BadUpdate : public ::testing::Test {
   std::vector<MatrixX> covariances_before_;
 };
 
+/// A user factor whose linearize() returns a 6x7 block for an SE3 variable.
+class WrongShapePrior final : public Factor {
+ public:
+  explicit WrongShapePrior(Key key) : Factor({key}) {}
+  int dim() const override { return 6; }
+  double error(const Values&) const override { return 0.0; }
+  void linearize(const Values&, LinearizedFactor& out) const override {
+    out.residual = VectorX::Zero(6);
+    out.jacobians.assign(1, MatrixX::Identity(6, 7));
+  }
+};
+
+TEST_F(BadUpdate, JacobianOfTheWrongShape) {
+  // The blocks go into fixed 6x6 storage: the shape is checked before anything is written.
+  EXPECT_THROW(smoother_.update({std::make_shared<WrongShapePrior>(Key(4))}, Values()),
+               InvalidArgument);
+  expectUnchangedAndUsable();
+}
+
 TEST_F(BadUpdate, FactorOnKeyWithoutValue) {
   EXPECT_THROW(
       smoother_.update({std::make_shared<BetweenFactor>(Key(3), Key(77), SE3(), kOdo)}, Values()),

@@ -94,6 +94,33 @@ TEST(BatchSolvers, NonFiniteResidualThrowsNamingTheFactorKeys) {
   }
 }
 
+/// A user factor whose linearize() returns a 6x7 block for an SE3 variable.
+class WrongShapePrior final : public Factor {
+ public:
+  explicit WrongShapePrior(Key key) : Factor({key}) {}
+  int dim() const override { return 6; }
+  double error(const Values&) const override { return 0.0; }
+  void linearize(const Values&, LinearizedFactor& out) const override {
+    out.residual = VectorX::Zero(6);
+    out.jacobians.assign(1, MatrixX::Identity(6, 7));
+  }
+};
+
+TEST(BatchSolvers, AJacobianOfTheWrongShapeThrowsNamingTheFactorKeys) {
+  TestProblem p = noisyLoop(6, 0.02);
+  p.graph.add(std::make_shared<WrongShapePrior>(X(3)));
+  for (SolverKind kind :
+       {SolverKind::kGaussNewton, SolverKind::kLevenbergMarquardt, SolverKind::kCeres}) {
+    try {
+      solve(kind, p.graph, p.initial);
+      ADD_FAILURE() << nameOf(kind) << ": expected InvalidArgument";
+    } catch (const InvalidArgument& e) {
+      EXPECT_NE(std::string(e.what()).find("x3) is 6x7, expected 6x6"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
 TEST(BatchSolvers, ParamsValidate) {
   GaussNewtonParams gn;
   gn.max_iterations = 0;

@@ -86,6 +86,9 @@ TEST(ValuesTest, MessagesNameTheKey) {
     FAIL() << "expected TypeMismatch";
   } catch (const lcl::TypeMismatch& e) {
     EXPECT_NE(std::string(e.what()).find("x12"), std::string::npos) << e.what();
+    // Both types by their names here, not the compiler's mangled ones.
+    EXPECT_NE(std::string(e.what()).find("holds a SE3, read as a Vector3"), std::string::npos)
+        << e.what();
   }
   try {
     values.at<SE3>(X(13));

@@ -31,6 +31,14 @@ struct LinearizedFactor {
   VectorX residual;
 };
 
+class Factor;
+
+/// Throws InvalidArgument naming the factor's keys, the block and both shapes unless `lin` has
+/// one Jacobian per key, each `factor.dim() x tangentDim(value of the key)`, and a residual of
+/// `factor.dim()` entries: what an optimizer checks before it trusts a user factor's output.
+void checkLinearizationShape(const Factor& factor, const Values& values,
+                             const LinearizedFactor& lin);
+
 class Factor {
  public:
   explicit Factor(KeyVector keys) : keys_(std::move(keys)) {}

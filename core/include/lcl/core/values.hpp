@@ -26,6 +26,9 @@ Value retract(const Value& value, const Eigen::Ref<const VectorX>& delta);
 VectorX localCoordinates(const Value& x, const Value& y);
 /// Name of the type held, for messages ("SE3", "Vector3", ...).
 const char* typeName(const Value& value);
+/// Name of the variable type T (one of Value's), for messages.
+template <class T>
+const char* typeNameOf();
 
 class Values {
  public:
@@ -48,7 +51,7 @@ class Values {
   template <class T>
   const T& at(Key key) const {
     const T* value = std::get_if<T>(&valueAt(key));
-    if (!value) throwTypeMismatch(key, typeid(T).name());
+    if (!value) throwTypeMismatch(key, typeNameOf<T>());
     return *value;
   }
   /// The value of `key` whatever its type; throws KeyNotFound.
