@@ -46,8 +46,9 @@ TukeyKernel::TukeyKernel(double k) : k_(checkedParameter(k, "tukey")) {}
 double TukeyKernel::loss(double d) const {
   const double k2 = k_ * k_;
   if (std::abs(d) > k_) return k2 / 6.0;
-  const double u = 1.0 - d * d / k2;
-  return k2 / 6.0 * (1.0 - u * u * u);
+  // k^2/6 (1 - (1 - s)^3) with s = d^2/k^2, expanded: no cancellation for small d.
+  const double s = d * d / k2;
+  return 0.5 * d * d * (1.0 - s + s * s / 3.0);
 }
 double TukeyKernel::weight(double d) const {
   if (std::abs(d) > k_) return 0.0;

@@ -50,6 +50,11 @@ TEST_P(RobustKernelTest, LossIsContinuousAndQuadraticNearZero) {
     EXPECT_NEAR(rho->loss(scaled), 0.5 * scaled * scaled, 1e-3 * 0.5 * scaled * scaled);
   }
   EXPECT_NEAR(rho->weight(1e-9), 1.0, 1e-9);
+  // To full precision far below the threshold: no cancellation in the formula.
+  for (const double d : {1e-9, 1e-7, 1e-5}) {
+    const double scaled = d * GetParam().parameter;
+    EXPECT_NEAR(rho->loss(scaled) / (0.5 * scaled * scaled), 1.0, 1e-9) << "d = " << scaled;
+  }
   // Continuity: no jump larger than the slope allows between neighbouring samples.
   double previous = 0.0;
   for (int i = 1; i <= 20000; ++i) {
