@@ -104,6 +104,7 @@ class IncrementalSmoother {
  public:
   explicit IncrementalSmoother(IncrementalSmootherParams params = {});
   ~IncrementalSmoother();
+  /// A moved-from smoother may only be destroyed or assigned to.
   IncrementalSmoother(IncrementalSmoother&&) noexcept;
   IncrementalSmoother& operator=(IncrementalSmoother&&) noexcept;
   IncrementalSmoother(const IncrementalSmoother&) = delete;

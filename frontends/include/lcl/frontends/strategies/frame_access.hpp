@@ -39,6 +39,9 @@ class FrameAccess {
   /// Current fused `T_world_body` of frame i.
   virtual SE3 estimate(std::size_t i) const = 0;
   /// Marginal covariance of frame i's pose in the [omega; v] right tangent (rad², m²).
+  /// FusionPipeline answers with the newest frame's marginal for the last 50 frames: in an
+  /// odometry chain it bounds theirs from above (a gate stays conservative) at the cost of one
+  /// 6x6 inverse per update instead of a solve per query.
   virtual Matrix6 marginalCovariance(std::size_t i) const = 0;
   /// The covariance the pipeline gives the prior made from `scr` ([omega; v], rad², m²).
   virtual Matrix6 scrCovariance(const ScrMeasurement& scr) const = 0;
