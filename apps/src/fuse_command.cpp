@@ -57,15 +57,18 @@ struct FuseInputs {
 io::Trajectory readGroundTruth(const FuseOptions& o, const io::Trajectory& slam) {
   LoadedTrajectory gt = loadTrajectory(o.gt, "auto", o.gt_times, "--gt-times");
   if (gt.has_real_times) return gt.poses;
-  if (gt.poses.size() != slam.size()) {
-    throw InvalidArgument(o.gt + ": KITTI poses carry no times, and their count (" +
-                          std::to_string(gt.poses.size()) + ") is not the number of SLAM frames (" +
+  if (gt.poses.size() < slam.size()) {
+    throw InvalidArgument(o.gt + ": KITTI poses carry no times, and there are fewer (" +
+                          std::to_string(gt.poses.size()) + ") than SLAM frames (" +
                           std::to_string(slam.size()) +
                           ") to pair them by index; give their times with --gt-times");
   }
   std::fprintf(stderr,
-               "lcl fuse: %s: KITTI poses without times, paired with the SLAM frames by index\n",
-               o.gt.c_str());
+               "lcl fuse: %s: KITTI poses without times: the first %zu paired with the SLAM "
+               "frames by index (the SLAM run starting at the ground truth's first pose; "
+               "--gt-times otherwise)\n",
+               o.gt.c_str(), slam.size());
+  gt.poses.resize(slam.size());
   for (std::size_t i = 0; i < slam.size(); ++i) gt.poses[i].t = slam[i].t;
   return gt.poses;
 }

@@ -147,7 +147,11 @@ void NormalEquations::linearize(const Values& values) {
   g_.setZero();
   for (std::size_t f = 0; f < graph_.size(); ++f) {
     graph_[f]->linearize(values, linearized_[f]);
-    checkLinearizationShape(*graph_[f], values, linearized_[f]);
+    shape_dims_.clear();
+    for (int a = factor_vars_begin_[f]; a < factor_vars_begin_[f + 1]; ++a) {
+      shape_dims_.push_back(variables_[static_cast<std::size_t>(factor_vars_[a])].dim);
+    }
+    checkLinearizationShape(*graph_[f], shape_dims_, linearized_[f]);
     if (!isFinite(linearized_[f])) {
       throw NumericalError("factor " + std::to_string(f) + " on " + keyList(graph_[f]->keys()) +
                            ": residual or Jacobian is not finite");

@@ -67,6 +67,7 @@ class NormalEquations {
   // offset of the block inside its CSC columns; both flattened with begin indices.
   std::vector<int> factor_vars_;
   std::vector<int> factor_vars_begin_;
+  std::vector<int> shape_dims_;  // workspace of linearize(): tangent dims of one factor's keys
   std::vector<int> pair_row_offset_;
   std::vector<int> pair_begin_;
   std::vector<LinearizedFactor> linearized_;

@@ -11,6 +11,13 @@ void Factor::print(std::ostream& os) const {
 
 void checkLinearizationShape(const Factor& factor, const Values& values,
                              const LinearizedFactor& lin) {
+  std::vector<int> tangent_dims;
+  for (Key key : factor.keys()) tangent_dims.push_back(tangentDim(values.valueAt(key)));
+  checkLinearizationShape(factor, tangent_dims, lin);
+}
+
+void checkLinearizationShape(const Factor& factor, const std::vector<int>& tangent_dims,
+                             const LinearizedFactor& lin) {
   const KeyVector& keys = factor.keys();
   auto fail = [&keys](const std::string& problem) {
     std::string names;
@@ -28,7 +35,7 @@ void checkLinearizationShape(const Factor& factor, const Values& values,
   }
   for (std::size_t k = 0; k < keys.size(); ++k) {
     const MatrixX& J = lin.jacobians[k];
-    const auto cols = static_cast<Eigen::Index>(tangentDim(values.valueAt(keys[k])));
+    const auto cols = static_cast<Eigen::Index>(tangent_dims[k]);
     if (J.rows() != rows || J.cols() != cols) {
       fail("Jacobian block " + std::to_string(k) + " (" + keys[k].toString() + ") is " +
            std::to_string(J.rows()) + "x" + std::to_string(J.cols()) + ", expected " +

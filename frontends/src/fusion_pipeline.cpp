@@ -1,6 +1,5 @@
 #include "lcl/frontends/fusion_pipeline.hpp"
 
-#include <Eigen/Cholesky>
 #include <algorithm>
 #include <chrono>
 #include <deque>
@@ -82,6 +81,7 @@ struct FusionPipeline::Impl final : FrameAccess {
   std::size_t records_offset = 0;  // records popped from the front so far
   std::vector<PendingLoop> loops;
   std::vector<PendingLoop> loops_in_flight;  // taken from `loops` for the update being made
+  bool replay_due = false;  // anchored, the buffered frames not yet in the smoother
   std::map<std::string, std::size_t> rejections;
   FusionSummary summary;
 
@@ -241,8 +241,14 @@ struct FusionPipeline::Impl final : FrameAccess {
     try {
       result = smoother.update(factors, values, pending_removals);
     } catch (...) {
+      // A loop closure is the one user-given measurement here: dropped, so that a factor the
+      // smoother cannot take does not fail every later update.
       summary.loop_closures -= loops_in_flight.size();
-      loops.insert(loops.end(), loops_in_flight.begin(), loops_in_flight.end());
+      summary.loop_closures_rejected += loops_in_flight.size();
+      if (!loops_in_flight.empty()) {
+        log("update failed: its " + std::to_string(loops_in_flight.size()) +
+            " loop closure(s) dropped");
+      }
       loops_in_flight.clear();
       throw;
     }
@@ -328,6 +334,13 @@ struct FusionPipeline::Impl final : FrameAccess {
     afterUpdate(i, retract_threshold);
   }
 
+  /// Every frame received but not yet in the smoother: the buffered ones once anchored, and
+  /// those of an update that threw.
+  void catchUp(double retract_threshold) {
+    if (replay_due) replayBuffered(retract_threshold);
+    while (processed < slam.size()) processFrame(processed, retract_threshold);
+  }
+
   /// The frames buffered until the anchor was found, in one update (so that every anchor
   /// inlier prior is in before the first decision), then the strategy over them in order.
   void replayBuffered(double retract_threshold) {
@@ -336,6 +349,7 @@ struct FusionPipeline::Impl final : FrameAccess {
     Values values;
     for (std::size_t i = first; i < slam.size(); ++i) frameFactors(i, false, factors, values);
     flushUpdate(std::move(factors), values);
+    replay_due = false;
     for (std::size_t i = first; i < slam.size(); ++i) afterUpdate(i, retract_threshold);
   }
 };
@@ -365,11 +379,10 @@ void FusionPipeline::addLoopClosure(std::size_t i, std::size_t j, const SE3& T_i
       "FusionPipeline::addLoopClosure(" + std::to_string(i) + ", " + std::to_string(j) + "): ";
   if (i == j) throw InvalidArgument(name + "a loop closure between a frame and itself");
   if (!isFinite(T_i_j)) throw InvalidArgument(name + "the pose is not finite");
-  const bool symmetric = (information - information.transpose()).cwiseAbs().maxCoeff() <=
-                         1e-9 * information.cwiseAbs().maxCoeff();
-  if (!information.allFinite() || !symmetric ||
-      Eigen::LLT<Matrix6>(information).info() != Eigen::Success) {
-    throw InvalidArgument(name + "the information is not finite, symmetric, positive definite");
+  try {
+    NoiseModel::FromInformation(information);  // the checks the factor's noise model makes
+  } catch (const Error& e) {
+    throw InvalidArgument(name + e.what());
   }
   impl_->loops.push_back({i, j, T_i_j, information});
 }
@@ -391,9 +404,9 @@ void FusionPipeline::addFrame(const SE3& T_odom_body) {
       s.summary.frame_ms.push_back(msSince(start));
       return;
     }
-    s.replayBuffered(threshold);
+    s.replay_due = true;
   }
-  while (s.processed < s.slam.size()) s.processFrame(s.processed, threshold);
+  s.catchUp(threshold);
   s.summary.frame_ms.push_back(msSince(start));
 }
 
@@ -406,6 +419,7 @@ FusionResult FusionPipeline::finish() {
                 std::to_string(s.anchor_samples.size()) +
                 " SCR samples never agreed); try --anchor gt-first or looser anchor tolerances");
   }
+  s.catchUp(chiSquare6Quantile(s.params.retraction.quantile));  // after a failed update
   for (const StrategyDecision& decision : s.strategy.finish(s)) s.handle(decision);
   std::vector<FactorPtr> late_loops;  // given after both of their frames
   if (s.processed > 0) s.addReadyLoops(s.processed - 1, late_loops);

@@ -34,10 +34,12 @@ std::string readWholeFile(const std::string& path) {
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error("cannot open '" + path + "': " + std::strerror(errno));
-  std::ostringstream text;  // also reads pipes, which cannot seek
-  text << in.rdbuf();
-  if (in.bad()) throw Error("cannot read '" + path + "'");
-  std::string content = text.str();
+  std::string content;  // read in chunks: pipes cannot seek to find the size
+  char chunk[1 << 16];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+    content.append(chunk, static_cast<std::size_t>(in.gcount()));
+  }
+  if (in.bad()) throw Error("cannot read '" + path + "': " + std::strerror(errno));
   if (content.rfind("\xEF\xBB\xBF", 0) == 0) content.erase(0, 3);  // UTF-8 byte order mark
   return content;
 }

@@ -31,6 +31,14 @@ OutputFiles::~OutputFiles() {
 }
 
 std::string OutputFiles::stage(const std::string& target) {
+  std::error_code error;
+  const fs::path canonical = fs::weakly_canonical(target, error);
+  for (const Entry& other : entries_) {
+    if (other.target == target ||
+        (!error && fs::weakly_canonical(other.target, error) == canonical)) {
+      throw Error("'" + target + "' is given for two outputs");
+    }
+  }
   Entry entry;
   entry.target = target;
   entry.staged = besideWithPrefix(target, ".lcl-staged-");
@@ -85,7 +93,8 @@ void OutputFiles::commit() {
 void prepareOutputDirectory(const std::string& path) {
   std::error_code error;
   fs::create_directories(path, error);
-  if (!fs::is_directory(path)) {
+  std::error_code ignored;
+  if (!fs::is_directory(path, ignored)) {
     throw Error("cannot use '" + path + "' as the output directory: " +
                 (error ? error.message() : std::string("it is not a directory")));
   }

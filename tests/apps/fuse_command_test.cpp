@@ -158,6 +158,15 @@ TEST(FuseCommand, AKittiGroundTruthIsPairedByIndex) {
   const std::string metrics = io::testing::readText(r.out_dir + "/metrics.json");
   EXPECT_NE(metrics.find("\"associated_poses\": 200"), std::string::npos) << metrics;
 
+  // A longer ground truth (a SLAM run over the first frames of a sequence): its first poses.
+  const TempDir longer;
+  const FuseRun first_frames =
+      fuse(longer, slam, scr, {"--gt", longer.write("gt.kitti", straightKitti(300))});
+  ASSERT_EQ(first_frames.run.exit_code, 0) << first_frames.run.err;
+  EXPECT_NE(io::testing::readText(first_frames.out_dir + "/metrics.json")
+                .find("\"associated_poses\": 200"),
+            std::string::npos);
+
   const TempDir other;
   const std::string short_gt = other.write("short.kitti", straightKitti(150));
   const FuseRun mismatch = fuse(other, slam, scr, {"--gt", short_gt});

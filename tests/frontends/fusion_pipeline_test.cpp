@@ -243,6 +243,33 @@ TEST(FusionPipeline, RejectsBadLoopClosuresAndFramesAndCarriesOn) {
   }
 }
 
+TEST(FusionPipeline, AnUpdateThatThrowsDropsItsLoopAndTheRunGoesOn) {
+  // Finite and positive definite, so addLoopClosure takes it; its square goes past the
+  // largest double in the smoother. The update that takes it is the replay of the frames
+  // buffered for the anchor, which has to be made again with the next frame.
+  const Case c = makeCase(600, 0, 0);
+  FusionConfig config;
+  FusionPipeline pipeline(
+      config.fusion, makeStrategy(config),
+      [&](std::size_t i) { return std::optional<ScrMeasurement>(c.scr[i]); });
+  pipeline.addLoopClosure(2, 5, c.gt[2].between(c.gt[5]), Matrix6::Identity() * 1e308);
+  std::size_t failures = 0;
+  for (const SE3& T : c.slam) {
+    try {
+      pipeline.addFrame(T);
+    } catch (const Error&) {
+      ++failures;
+    }
+  }
+  const FusionResult r = pipeline.finish();
+  EXPECT_EQ(failures, 1u);
+  EXPECT_EQ(r.summary.loop_closures_rejected, 1u);
+  EXPECT_EQ(r.summary.loop_closures, 0u);
+  ASSERT_EQ(r.T_world_body.size(), 600u);
+  EXPECT_LT(ate(r.T_world_body, c.gt), 1.0);
+  EXPECT_FALSE(r.summary.prior_frames.empty());
+}
+
 TEST(FusionPipeline, AnScrPoseThatIsNotFiniteCountsAsMissing) {
   Case c = makeCase(600, 0, 0);
   const double nan = std::numeric_limits<double>::quiet_NaN();

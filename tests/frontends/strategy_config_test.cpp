@@ -90,6 +90,9 @@ TEST(StrategyConfig, ARangeErrorNamesTheLineOfItsKey) {
   EXPECT_NE(below.find("translation_tol_m"), std::string::npos) << below;
   const std::string strategy = errorOf("# comment\n\nstrategy: sparse\n");
   EXPECT_NE(strategy.find("test.yaml:3:"), std::string::npos) << strategy;
+  // The key the message is about, not another it mentions.
+  const std::string inliers = errorOf("anchor:\n  num_samples: 8\n  min_inliers: 12\n");
+  EXPECT_NE(inliers.find("test.yaml:3:"), std::string::npos) << inliers;
   // Validated with the anchor's section, not later without a file.
   const std::string sigma = errorOf("anchor:\n  mode: gt-first\n  first_pose_sigma_m: 0\n");
   EXPECT_NE(sigma.find("test.yaml:3:"), std::string::npos) << sigma;

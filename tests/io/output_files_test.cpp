@@ -75,6 +75,15 @@ TEST(OutputFiles, AFileNotWrittenReplacesNone) {
   EXPECT_EQ(entryCount(dir.file("")), 1u);
 }
 
+TEST(OutputFiles, OneTargetGivenForTwoOutputsIsAnErrorBeforeAnyWrite) {
+  const TempDir dir;
+  const std::string a = dir.write("r.json", "old\n");
+  OutputFiles out;
+  writeText(out.stage(a), "first\n");
+  EXPECT_THROW(out.stage(dir.file("./r.json")), Error);  // the same file by another name
+  EXPECT_EQ(readText(a), "old\n");
+}
+
 TEST(OutputFiles, WithoutCommitTheStagedFilesAreRemoved) {
   const TempDir dir;
   const std::string a = dir.write("a.txt", "old a\n");

@@ -90,12 +90,20 @@ class SectionReader {
   std::string qualified(const char* key) const {
     return section_.empty() ? std::string(key) : section_ + "." + key;
   }
-  /// The value of the longest key of this section that `message` mentions, or the section.
+  /// The value of the key of this section that `message` names first (the longest of those
+  /// starting there), or the section: "min_inliers must be in [1, num_samples = 8]" is about
+  /// min_inliers.
   YAML::Node nodeNamedIn(const std::string& message) const {
     const std::string* best = nullptr;
+    std::size_t best_at = std::string::npos;
     for (const std::string& key : known_) {
-      if (!node_ || !node_[key] || message.find(key) == std::string::npos) continue;
-      if (!best || key.size() > best->size()) best = &key;
+      if (!node_ || !node_[key]) continue;
+      const std::size_t at = message.find(key);
+      if (at == std::string::npos) continue;
+      if (!best || at < best_at || (at == best_at && key.size() > best->size())) {
+        best = &key;
+        best_at = at;
+      }
     }
     return best ? node_[*best] : node_;
   }

@@ -60,7 +60,8 @@ inline std::string printableExcerpt(const std::string& text, std::size_t max_byt
   static const char* const kHex = "0123456789abcdef";
   std::string out;
   for (std::size_t k = 0; k < text.size(); ++k) {
-    if (out.size() >= max_bytes) return out + "...";
+    const bool continuation = (static_cast<unsigned char>(text[k]) & 0xC0) == 0x80;
+    if (out.size() >= max_bytes && !continuation) return out + "...";  // whole UTF-8 characters
     const auto c = static_cast<unsigned char>(text[k]);
     if (c < 0x20 || c == 0x7f) {
       out += "\\x";

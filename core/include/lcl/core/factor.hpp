@@ -38,6 +38,9 @@ class Factor;
 /// `factor.dim()` entries: what an optimizer checks before it trusts a user factor's output.
 void checkLinearizationShape(const Factor& factor, const Values& values,
                              const LinearizedFactor& lin);
+/// The same with the tangent dimension of each key given (`tangent_dims[k]` for `keys()[k]`).
+void checkLinearizationShape(const Factor& factor, const std::vector<int>& tangent_dims,
+                             const LinearizedFactor& lin);
 
 class Factor {
  public:

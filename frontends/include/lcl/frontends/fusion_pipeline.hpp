@@ -117,6 +117,8 @@ struct FusionSummary {
   std::size_t loop_closures = 0;
   /// Loop closures never applied: a frame they name did not arrive before finish().
   std::size_t loop_closures_unused = 0;
+  /// Loop closures dropped because the smoother's update that took them threw.
+  std::size_t loop_closures_rejected = 0;
   /// Frames whose SCR prior is in the graph at the end (inserted and not retracted).
   std::vector<std::size_t> prior_frames;
   /// T_world_odom used (estimated or from the ground truth).
@@ -155,8 +157,9 @@ class FusionPipeline {
   void addLoopClosure(std::size_t i, std::size_t j, const SE3& T_i_j, const Matrix6& information);
   /// Frame `newest + 1` with its SLAM pose `T_odom_body`. Throws InvalidArgument (nothing added)
   /// for a pose that is not finite. If the smoother's update throws, the exception passes
-  /// through with the smoother as before it; the frames not yet in it, their priors and loops
-  /// stay queued and go in with the next addFrame or finish().
+  /// through with the smoother as before it: the loop closures of that update are dropped
+  /// (`loop_closures_rejected`, logged), and its frames and SCR priors stay queued and go in
+  /// with the next addFrame or finish().
   void addFrame(const SE3& T_odom_body);
   /// Decides the frames still pending, applies the last factors and returns the result.
   /// Throws lcl::Error if no anchor could be established over the whole stream.
