@@ -5,6 +5,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "bad_factors.hpp"
 #include "incremental_test_graphs.hpp"
 #include "lcl/backend/incremental_smoother.hpp"
 #include "lcl/core/exceptions.hpp"
@@ -53,21 +54,9 @@ class BadUpdate : public ::testing::Test {
   std::vector<MatrixX> covariances_before_;
 };
 
-/// A user factor whose linearize() returns a 6x7 block for an SE3 variable.
-class WrongShapePrior final : public Factor {
- public:
-  explicit WrongShapePrior(Key key) : Factor({key}) {}
-  int dim() const override { return 6; }
-  double error(const Values&) const override { return 0.0; }
-  void linearize(const Values&, LinearizedFactor& out) const override {
-    out.residual = VectorX::Zero(6);
-    out.jacobians.assign(1, MatrixX::Identity(6, 7));
-  }
-};
-
 TEST_F(BadUpdate, JacobianOfTheWrongShape) {
   // The blocks go into fixed 6x6 storage: the shape is checked before anything is written.
-  EXPECT_THROW(smoother_.update({std::make_shared<WrongShapePrior>(Key(4))}, Values()),
+  EXPECT_THROW(smoother_.update({std::make_shared<testing::WrongShapePrior>(Key(4))}, Values()),
                InvalidArgument);
   expectUnchangedAndUsable();
 }

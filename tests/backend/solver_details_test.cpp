@@ -5,6 +5,7 @@
 
 #include <limits>
 
+#include "bad_factors.hpp"
 #include "lcl/core/exceptions.hpp"
 #include "solver_kinds.hpp"
 #include "test_graphs.hpp"
@@ -94,21 +95,9 @@ TEST(BatchSolvers, NonFiniteResidualThrowsNamingTheFactorKeys) {
   }
 }
 
-/// A user factor whose linearize() returns a 6x7 block for an SE3 variable.
-class WrongShapePrior final : public Factor {
- public:
-  explicit WrongShapePrior(Key key) : Factor({key}) {}
-  int dim() const override { return 6; }
-  double error(const Values&) const override { return 0.0; }
-  void linearize(const Values&, LinearizedFactor& out) const override {
-    out.residual = VectorX::Zero(6);
-    out.jacobians.assign(1, MatrixX::Identity(6, 7));
-  }
-};
-
 TEST(BatchSolvers, AJacobianOfTheWrongShapeThrowsNamingTheFactorKeys) {
   TestProblem p = noisyLoop(6, 0.02);
-  p.graph.add(std::make_shared<WrongShapePrior>(X(3)));
+  p.graph.add(std::make_shared<testing::WrongShapePrior>(X(3)));
   for (SolverKind kind :
        {SolverKind::kGaussNewton, SolverKind::kLevenbergMarquardt, SolverKind::kCeres}) {
     try {
