@@ -249,9 +249,8 @@ TEST(FusionPipeline, AnUpdateThatThrowsDropsItsLoopAndTheRunGoesOn) {
   // buffered for the anchor, which has to be made again with the next frame.
   const Case c = makeCase(600, 0, 0);
   FusionConfig config;
-  FusionPipeline pipeline(
-      config.fusion, makeStrategy(config),
-      [&](std::size_t i) { return std::optional<ScrMeasurement>(c.scr[i]); });
+  FusionPipeline pipeline(config.fusion, makeStrategy(config),
+                          [&](std::size_t i) { return std::optional<ScrMeasurement>(c.scr[i]); });
   pipeline.addLoopClosure(2, 5, c.gt[2].between(c.gt[5]), Matrix6::Identity() * 1e308);
   std::size_t failures = 0;
   for (const SE3& T : c.slam) {
