@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
+#include <Eigen/SVD>
 #include <cmath>
 #include <sstream>
 
@@ -60,8 +61,11 @@ NoiseModel NoiseModel::FromInformation(const MatrixX& information) {
 
 NoiseModel NoiseModel::FromSqrtInformation(const MatrixX& sqrt_information) {
   checkSquareFinite(sqrt_information, "square-root information");
-  if (std::abs(sqrt_information.determinant()) < 1e-300) {
-    throw NumericalError("NoiseModel: square-root information is singular");
+  // By its condition, not its determinant: a scaled identity is fine at any scale.
+  const VectorX sigma = Eigen::JacobiSVD<MatrixX>(sqrt_information).singularValues();
+  if (!(sigma.minCoeff() > 1e-13 * sigma.maxCoeff())) {
+    throw NumericalError("NoiseModel: square-root information is singular (condition number " +
+                         std::to_string(sigma.maxCoeff() / sigma.minCoeff()) + ")");
   }
   return NoiseModel(sqrt_information);
 }

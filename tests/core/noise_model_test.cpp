@@ -78,6 +78,14 @@ TEST(NoiseModelTest, BadCovariancesThrowNumericalError) {
   EXPECT_THROW(NoiseModel::FromInformation(with_nan), lcl::NumericalError);
   EXPECT_THROW(NoiseModel::FromSqrtInformation(with_nan), lcl::NumericalError);
   EXPECT_THROW(NoiseModel::FromSqrtInformation(MatrixX::Zero(3, 3)), lcl::NumericalError);
+  // Singular by its condition, whatever its scale or determinant.
+  MatrixX nearly_singular(2, 2);
+  nearly_singular << 1, 1, 1, 1 + 1e-15;
+  EXPECT_THROW(NoiseModel::FromSqrtInformation(nearly_singular), lcl::NumericalError);
+  EXPECT_NO_THROW(NoiseModel::FromSqrtInformation(1e-60 * MatrixX::Identity(3, 3)));
+  MatrixX swap(2, 2);
+  swap << 0, 1, 1, 0;
+  EXPECT_NO_THROW(NoiseModel::FromSqrtInformation(swap));
   EXPECT_THROW(NoiseModel::FromCovariance(MatrixX::Identity(3, 2)), lcl::InvalidArgument);
   EXPECT_THROW(NoiseModel::FromCovariance(MatrixX()), lcl::InvalidArgument);
 }

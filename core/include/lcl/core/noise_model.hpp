@@ -19,7 +19,8 @@ class NoiseModel {
   static NoiseModel FromCovariance(const MatrixX& covariance);
   /// Throws NumericalError unless `information` is finite, symmetric and positive definite.
   static NoiseModel FromInformation(const MatrixX& information);
-  /// `R` must be square, finite, with a non-zero diagonal; it need not be triangular.
+  /// `R` must be square, finite and invertible (condition number below 1e13); it need not be
+  /// triangular. Throws NumericalError otherwise.
   static NoiseModel FromSqrtInformation(const MatrixX& sqrt_information);
   /// Independent axes; every sigma finite and > 0.
   static NoiseModel Diagonal(const VectorX& sigmas);
