@@ -247,7 +247,10 @@ OptimizationResult optimizeCeres(const FactorGraph& graph, const Values& initial
     result.values.update(keys[v], fromAmbient(initial.valueAt(keys[v]), storage[v].data()));
   }
   Summary& summary = result.summary;
-  summary.iterations = ceres_summary.num_successful_steps + ceres_summary.num_unsuccessful_steps;
+  // Ceres' iteration 0 evaluates the start and takes no step; it counts among its successful
+  // steps, so max_num_iterations = k reports k + 1.
+  summary.iterations =
+      ceres_summary.iterations.empty() ? 0 : static_cast<int>(ceres_summary.iterations.size()) - 1;
   summary.initial_error = internal::checkedError(graph, initial);
   summary.final_error = internal::checkedError(graph, result.values);
   summary.termination = terminationOf(ceres_summary.termination_type);

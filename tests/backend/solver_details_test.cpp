@@ -110,6 +110,18 @@ TEST(BatchSolvers, AJacobianOfTheWrongShapeThrowsNamingTheFactorKeys) {
   }
 }
 
+TEST(BatchSolvers, AnIterationBudgetIsReportedAsTheIterationsMade) {
+  const TestProblem p = noisyLoop(6, 0.2);
+  for (int budget : {1, 2, 3}) {
+    LevenbergMarquardtParams lm;
+    lm.max_iterations = budget;
+    EXPECT_EQ(optimizeLevenbergMarquardt(p.graph, p.initial, lm).summary.iterations, budget);
+    CeresParams ceres;
+    ceres.max_iterations = budget;
+    EXPECT_EQ(optimizeCeres(p.graph, p.initial, ceres).summary.iterations, budget);
+  }
+}
+
 TEST(BatchSolvers, ParamsValidate) {
   GaussNewtonParams gn;
   gn.max_iterations = 0;
