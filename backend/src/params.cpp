@@ -13,7 +13,7 @@ namespace {
 
 void require(bool ok, const char* params, const char* name, double value, const char* rule) {
   if (!ok) {
-    throw InvalidArgument(std::string(params) + "." + name + " = " + std::to_string(value) +
+    throw InvalidArgument(std::string(params) + "." + name + " = " + numberForMessage(value) +
                           ": must be " + rule);
   }
 }

@@ -75,7 +75,7 @@ NoiseModel NoiseModel::Diagonal(const VectorX& sigmas) {
   for (int i = 0; i < sigmas.size(); ++i) {
     if (!(sigmas[i] > 0.0) || !std::isfinite(sigmas[i])) {
       throw InvalidArgument("NoiseModel::Diagonal: sigma " + std::to_string(i) +
-                            " must be finite and > 0, got " + std::to_string(sigmas[i]));
+                            " must be finite and > 0, got " + numberForMessage(sigmas[i]));
     }
   }
   return NoiseModel(sigmas.cwiseInverse().asDiagonal());
@@ -83,6 +83,10 @@ NoiseModel NoiseModel::Diagonal(const VectorX& sigmas) {
 
 NoiseModel NoiseModel::Isotropic(int dim, double sigma) {
   if (dim <= 0) throw InvalidArgument("NoiseModel::Isotropic: dim must be > 0");
+  if (!(sigma > 0.0) || !std::isfinite(sigma)) {
+    throw InvalidArgument("NoiseModel::Isotropic: sigma must be finite and > 0, got " +
+                          numberForMessage(sigma));
+  }
   return Diagonal(VectorX::Constant(dim, sigma));
 }
 

@@ -10,7 +10,7 @@ namespace {
 double checkedParameter(double value, const char* kernel) {
   if (!(value > 0.0) || !std::isfinite(value)) {
     throw InvalidArgument(std::string(kernel) + " kernel parameter must be finite and > 0, got " +
-                          std::to_string(value));
+                          numberForMessage(value));
   }
   return value;
 }

@@ -14,7 +14,7 @@ namespace {
 void require(bool ok, const char* where, const char* name, double value, const char* range) {
   if (ok) return;
   throw InvalidArgument(std::string(where) + ": " + name + " must be " + range + ", got " +
-                        std::to_string(value));
+                        numberForMessage(value));
 }
 
 bool nonNegative(double x) { return std::isfinite(x) && x >= 0.0; }

@@ -11,7 +11,7 @@ namespace {
 void requirePositive(const char* name, double value) {
   if (!(value > 0.0) || !std::isfinite(value)) {
     throw InvalidArgument(std::string(name) + " must be > 0 and finite, got " +
-                          std::to_string(value));
+                          numberForMessage(value));
   }
 }
 

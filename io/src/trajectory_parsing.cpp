@@ -135,21 +135,11 @@ void checkTimeOrder(const std::string& path, const DataLine& line, double t, dou
   }
 }
 
-namespace {
-
-std::string shortNumber(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", value);
-  return text;
-}
-
-}  // namespace
-
 void checkTranslation(const std::string& path, const DataLine& line, const Vector3& t) {
   if (!(t.cwiseAbs().maxCoeff() <= kMaxCoordinateM)) {
     throw ParseError(path, line.number,
-                     "position (" + shortNumber(t.x()) + ", " + shortNumber(t.y()) + ", " +
-                         shortNumber(t.z()) + ") m is beyond 1e8 m: corrupt input?");
+                     "position (" + numberForMessage(t.x()) + ", " + numberForMessage(t.y()) +
+                         ", " + numberForMessage(t.z()) + ") m is beyond 1e8 m: corrupt input?");
   }
 }
 

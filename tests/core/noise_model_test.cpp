@@ -98,6 +98,15 @@ TEST(NoiseModelTest, BadSigmasThrowInvalidArgument) {
   EXPECT_THROW(NoiseModel::Diagonal(VectorX()), lcl::InvalidArgument);
   EXPECT_THROW(NoiseModel::Isotropic(0, 1.0), lcl::InvalidArgument);
   EXPECT_THROW(NoiseModel::Isotropic(3, 0.0), lcl::InvalidArgument);
+  try {
+    NoiseModel::Isotropic(3, -1e-9);
+    FAIL() << "expected InvalidArgument";
+  } catch (const lcl::InvalidArgument& e) {
+    // Its own name, and the value as given (not -0.000000).
+    EXPECT_NE(std::string(e.what()).find("Isotropic: sigma must be finite and > 0, got -1e-09"),
+              std::string::npos)
+        << e.what();
+  }
   EXPECT_THROW(NoiseModel::Isotropic(3, 1.0).loss(VectorX::Zero(2)), lcl::InvalidArgument);
 }
 

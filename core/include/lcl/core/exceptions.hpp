@@ -5,6 +5,7 @@
 /// in Summary/Result structs instead; these are for inputs a caller must fix.
 
 #include <cstddef>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -53,6 +54,13 @@ class NumericalError : public Error {
  public:
   using Error::Error;
 };
+
+/// `value` for a message: 6 significant digits, so that 1e-9 does not read as 0.000000.
+inline std::string numberForMessage(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", value);
+  return text;
+}
 
 /// `text` fit for a one-line message: control bytes as `\xNN`, cut after `max_bytes` bytes
 /// with "...". Problems quote the input's tokens, which may be binary or very long.
