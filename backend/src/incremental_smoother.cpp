@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <chrono>
 #include <string>
-#include <type_traits>
 #include <unordered_set>
 
 #include "incremental_state.hpp"
@@ -13,21 +12,6 @@
 
 namespace lcl::backend {
 namespace {
-
-bool isFiniteValue(const Value& value) {
-  return std::visit(
-      [](const auto& x) {
-        using T = std::decay_t<decltype(x)>;
-        if constexpr (std::is_same_v<T, SE3>) {
-          return x.translation().allFinite() && x.quaternion().coeffs().allFinite();
-        } else if constexpr (std::is_same_v<T, SO3>) {
-          return x.quaternion().coeffs().allFinite();
-        } else {
-          return x.allFinite();
-        }
-      },
-      value);
-}
 
 std::string factorName(std::size_t index, const Factor& factor) {
   std::string name = "new factor " + std::to_string(index) + " (keys";
@@ -79,7 +63,7 @@ void validateUpdate(const IncrementalSmoother::State& s, const std::vector<Facto
       throw DuplicateKey("IncrementalSmoother::update: variable " + key.toString() +
                          " already exists; new_values may only hold new variables");
     }
-    if (!isFiniteValue(value)) {
+    if (!isFinite(value)) {
       throw NumericalError("IncrementalSmoother::update: value of " + key.toString() +
                            " is not finite");
     }

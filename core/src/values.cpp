@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <string>
+#include <type_traits>
 
 #include "lcl/core/exceptions.hpp"
 
@@ -35,6 +36,8 @@ struct TypeName<Vector6> {
   static constexpr const char* value = "Vector6";
 };
 
+}  // namespace
+
 bool isFinite(const Value& value) {
   return std::visit(
       [](const auto& x) {
@@ -49,8 +52,6 @@ bool isFinite(const Value& value) {
       },
       value);
 }
-
-}  // namespace
 
 int tangentDim(const Value& value) {
   return std::visit([](const auto& x) { return Manifold<std::decay_t<decltype(x)>>::kDim; }, value);

@@ -36,14 +36,10 @@ struct PriorRecord {
   std::optional<FactorId> id;  // known after the update that adds it
 };
 
-bool isFinite(const SE3& T) {
-  return T.translation().allFinite() && T.quaternion().coeffs().allFinite();
-}
-
 struct PendingLoop {
   std::size_t i, j;
   SE3 T_i_j;
-  Matrix6 information;
+  NoiseModel noise;
 };
 
 }  // namespace
@@ -153,7 +149,7 @@ struct FusionPipeline::Impl final : FrameAccess {
   void dropIfInvalid(std::size_t i, std::optional<ScrMeasurement>& measurement) const {
     const ScrMeasurement& m = *measurement;
     std::string problem;
-    if (!isFinite(m.T_world_body)) problem = "the pose is not finite";
+    if (!isFinite(Value(m.T_world_body))) problem = "the pose is not finite";
     if (problem.empty() && m.fit) {
       try {
         m.fit->validate();
@@ -222,9 +218,8 @@ struct FusionPipeline::Impl final : FrameAccess {
         ++it;
         continue;
       }
-      factors.push_back(std::make_shared<LoopClosureFactor>(
-          X(it->i), X(it->j), it->T_i_j, NoiseModel::FromInformation(it->information),
-          loop_kernel));
+      factors.push_back(std::make_shared<LoopClosureFactor>(X(it->i), X(it->j), it->T_i_j,
+                                                            it->noise, loop_kernel));
       ++summary.loop_closures;
       loops_in_flight.push_back(*it);
       it = loops.erase(it);
@@ -235,12 +230,14 @@ struct FusionPipeline::Impl final : FrameAccess {
   /// smoother throws (and so is unchanged), the priors, removals and loops stay queued.
   void flushUpdate(std::vector<FactorPtr> extra, const Values& values) {
     const std::size_t num_priors = pending_factors.size();
-    std::vector<FactorPtr> factors = pending_factors;
+    std::vector<FactorPtr> factors = std::move(pending_factors);
     factors.insert(factors.end(), extra.begin(), extra.end());
     backend::UpdateResult result;
     try {
       result = smoother.update(factors, values, pending_removals);
     } catch (...) {
+      factors.resize(num_priors);
+      pending_factors = std::move(factors);
       // A loop closure is the one user-given measurement here: dropped, so that a factor the
       // smoother cannot take does not fail every later update.
       summary.loop_closures -= loops_in_flight.size();
@@ -378,19 +375,18 @@ void FusionPipeline::addLoopClosure(std::size_t i, std::size_t j, const SE3& T_i
   const std::string name =
       "FusionPipeline::addLoopClosure(" + std::to_string(i) + ", " + std::to_string(j) + "): ";
   if (i == j) throw InvalidArgument(name + "a loop closure between a frame and itself");
-  if (!isFinite(T_i_j)) throw InvalidArgument(name + "the pose is not finite");
+  if (!isFinite(Value(T_i_j))) throw InvalidArgument(name + "the pose is not finite");
   try {
-    NoiseModel::FromInformation(information);  // the checks the factor's noise model makes
-  } catch (const Error& e) {
+    impl_->loops.push_back({i, j, T_i_j, NoiseModel::FromInformation(information)});
+  } catch (const Error& e) {  // not finite, symmetric and positive definite
     throw InvalidArgument(name + e.what());
   }
-  impl_->loops.push_back({i, j, T_i_j, information});
 }
 
 void FusionPipeline::addFrame(const SE3& T_odom_body) {
   const Clock::time_point start = Clock::now();
   Impl& s = *impl_;
-  if (!isFinite(T_odom_body)) {
+  if (!isFinite(Value(T_odom_body))) {
     throw InvalidArgument("FusionPipeline::addFrame: the pose of frame " +
                           std::to_string(s.slam.size()) + " is not finite");
   }

@@ -24,6 +24,8 @@ int tangentDim(const Value& value);
 Value retract(const Value& value, const Eigen::Ref<const VectorX>& delta);
 /// `y ⊖ x` for two values of the same type; throws TypeMismatch otherwise.
 VectorX localCoordinates(const Value& x, const Value& y);
+/// Whether every number of `value` is finite.
+bool isFinite(const Value& value);
 /// Name of the type held, for messages ("SE3", "Vector3", ...).
 const char* typeName(const Value& value);
 /// Name of the variable type T (one of Value's), for messages.
