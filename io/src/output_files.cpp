@@ -19,8 +19,9 @@ std::string besideWithPrefix(const std::string& target, const char* prefix) {
   return (path.parent_path() / (prefix + path.filename().string())).string();
 }
 
-[[noreturn]] void throwIoError(const std::string& what, const std::string& path, int error) {
-  throw Error("cannot " + what + " '" + path + "': " + std::strerror(error));
+[[noreturn]] void throwIoError(const std::string& what, const std::string& path, int error,
+                               const std::string& note = "") {
+  throw Error("cannot " + what + " '" + path + "': " + std::strerror(error) + note);
 }
 
 }  // namespace
@@ -60,12 +61,18 @@ void OutputFiles::commit() {
   // Each target is moved aside, then the staged file onto it; a failure undoes the moves made.
   std::vector<bool> had_previous(entries_.size(), false);
   std::size_t done = 0;
+  // Returns what it could not put back, for the error message (nothing is lost: a previous
+  // content that cannot be moved back stays at its backup path).
   auto undo = [&]() {
+    std::string unrestored;
     for (std::size_t k = done + 1; k-- > 0;) {
       const Entry& entry = entries_[k];
       if (k < done) std::rename(entry.target.c_str(), entry.staged.c_str());
-      if (had_previous[k]) std::rename(entry.backup.c_str(), entry.target.c_str());
+      if (had_previous[k] && std::rename(entry.backup.c_str(), entry.target.c_str()) != 0) {
+        unrestored += "; the previous '" + entry.target + "' is kept as '" + entry.backup + "'";
+      }
     }
+    return unrestored;
   };
   for (; done < entries_.size(); ++done) {
     const Entry& entry = entries_[done];
@@ -73,15 +80,13 @@ void OutputFiles::commit() {
     if (fs::exists(entry.target, error)) {
       if (std::rename(entry.target.c_str(), entry.backup.c_str()) != 0) {
         const int code = errno;
-        undo();
-        throwIoError("move aside", entry.target, code);
+        throwIoError("move aside", entry.target, code, undo());
       }
       had_previous[done] = true;
     }
     if (std::rename(entry.staged.c_str(), entry.target.c_str()) != 0) {
       const int code = errno;
-      undo();
-      throwIoError("rename onto", entry.target, code);
+      throwIoError("rename onto", entry.target, code, undo());
     }
   }
   committed_ = true;
