@@ -9,7 +9,7 @@
 namespace lcl::eval {
 namespace {
 
-constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
+constexpr double kDegPerRad = 180.0 / kPi;
 
 void checkSameLength(const std::vector<SE3>& a, const std::vector<SE3>& b, const char* what) {
   if (a.size() != b.size()) {

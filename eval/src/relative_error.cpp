@@ -9,7 +9,7 @@
 namespace lcl::eval {
 namespace {
 
-constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
+constexpr double kDegPerRad = 180.0 / kPi;
 
 // Ground-truth path length from frame 0 to each frame (m).
 std::vector<double> pathDistances(const std::vector<SE3>& T_world_gt) {

@@ -94,8 +94,12 @@ void ScaledCovarianceParams::validate() const {
   require(nonNegative(rmse_power), where, "rmse_power", rmse_power, "finite and >= 0");
   require(nonNegative(ratio_power), where, "ratio_power", ratio_power, "finite and >= 0");
   require(positive(min_scale), where, "min_scale", min_scale, "finite and > 0");
-  require(std::isfinite(max_scale) && max_scale >= min_scale, where, "max_scale", max_scale,
-          "finite and >= min_scale");
+  require(positive(max_scale), where, "max_scale", max_scale, "finite and > 0");
+  if (min_scale > max_scale) {
+    throw InvalidArgument(std::string(where) + ": min_scale must be <= max_scale, got min_scale " +
+                          numberForMessage(min_scale) + " and max_scale " +
+                          numberForMessage(max_scale));
+  }
 }
 
 Matrix6 fitPointInformation(const SE3& T_world_body, const std::vector<Vector3>& points_body) {

@@ -15,10 +15,20 @@ void requirePositive(const char* name, double value) {
   }
 }
 
+/// A rotation error is at most pi: a larger sigma says nothing more and only makes the
+/// information so small that the solver sees an unconstrained rotation.
+void requireRotationSigma(const char* name, double value) {
+  requirePositive(name, value);
+  if (value > kPi) {
+    throw InvalidArgument(std::string(name) + " must be at most pi, got " +
+                          numberForMessage(value));
+  }
+}
+
 }  // namespace
 
 void OdometryNoiseParams::validate() const {
-  requirePositive("odometry rotation_sigma_rad", rotation_sigma_rad);
+  requireRotationSigma("odometry rotation_sigma_rad", rotation_sigma_rad);
   requirePositive("odometry translation_sigma_m", translation_sigma_m);
 }
 
@@ -47,7 +57,7 @@ void RetractionParams::validate() const {
 
 void FusionParams::validateAnchor() const {
   anchor.validate();
-  requirePositive("first_pose_sigma_rad", first_pose_sigma_rad);
+  requireRotationSigma("first_pose_sigma_rad", first_pose_sigma_rad);
   requirePositive("first_pose_sigma_m", first_pose_sigma_m);
 }
 

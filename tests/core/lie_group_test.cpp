@@ -116,9 +116,9 @@ TEST(SO3Test, LogAtExactlyPiRoundTrips) {
   const std::vector<Vector3> axes = {Vector3::UnitX(), Vector3::UnitY(),
                                      Vector3(1, -1, 2).normalized()};
   for (const Vector3& axis : axes) {
-    const SO3 R = SO3::Exp(lcl::testing::kPi * axis);
+    const SO3 R = SO3::Exp(lcl::kPi * axis);
     const Vector3 omega = R.Log();
-    EXPECT_NEAR(omega.norm(), lcl::testing::kPi, 1e-12);
+    EXPECT_NEAR(omega.norm(), lcl::kPi, 1e-12);
     EXPECT_NEAR(std::abs(omega.normalized().dot(axis)), 1.0, 1e-12);
     EXPECT_TRUE(lcl::testing::checkLogExp(R, 1e-12));
   }
@@ -168,7 +168,7 @@ TEST(LieGroupCheckTest, ChecksRejectWrongAnswers) {
   const SE3 T(SO3::Exp(Vector3(0.1, 0.2, 0.3)), Vector3(1, 2, 3));
   EXPECT_FALSE(lcl::testing::groupsNear(T, T * SE3::Exp(1e-6 * Vector6::Ones()), 1e-9, "moved"));
   // Differencing the Log across the pi wrap gives a wrong derivative; checkJacobians avoids it.
-  const SO3 R = SO3::Exp((lcl::testing::kPi - 1e-7) * Vector3::UnitZ());
+  const SO3 R = SO3::Exp((lcl::kPi - 1e-7) * Vector3::UnitZ());
   const lcl::MatrixX wrapped =
       lcl::testing::numericalDerivative<3>([](const SO3& x) { return x.Log(); }, R, 1e-6);
   lcl::Matrix3 J;

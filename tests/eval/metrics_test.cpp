@@ -9,8 +9,6 @@
 namespace lcl::eval {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 // A planar loop-free curve, 1 m between frames, n frames, at 10 Hz.
 io::Trajectory curvedGroundTruth(int n) {
   io::Trajectory gt;

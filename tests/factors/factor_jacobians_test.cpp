@@ -59,7 +59,7 @@ std::vector<lcl::testing::HardPose> residualPoses() { return lcl::testing::hardP
 double stepFor(const lcl::NoiseModelFactor& factor, const Values& values) {
   const lcl::VectorX r = factor.unwhitenedError(values);
   if (r.size() != 6) return 1e-6;
-  return std::min(1e-6, 0.25 * (lcl::testing::kPi - r.head<3>().norm()));
+  return std::min(1e-6, 0.25 * (lcl::kPi - r.head<3>().norm()));
 }
 
 ::testing::AssertionResult jacobiansNear(const lcl::NoiseModelFactor& factor,

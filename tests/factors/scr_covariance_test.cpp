@@ -201,7 +201,7 @@ TEST(ScaledBaseCovarianceTest, DefaultsAreThePeersSigmas) {
   fit.inlier_rmse = params.rmse_ref;
   fit.inlier_ratio = 1.0;
   const Matrix6 covariance = lcl::scaledBaseCovariance(fit, params);
-  const double three_deg = 3.0 * lcl::testing::kPi / 180.0;
+  const double three_deg = 3.0 * lcl::kPi / 180.0;
   for (int i = 0; i < 3; ++i) {
     EXPECT_NEAR(std::sqrt(covariance(i, i)), three_deg, 1e-4);
     EXPECT_NEAR(std::sqrt(covariance(i + 3, i + 3)), 1.0, 1e-12);

@@ -1,6 +1,11 @@
 // Reading the YAML configuration: values, defaults and error messages naming key and line.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <vector>
+
 #include "lcl/core/exceptions.hpp"
 #include "lcl/frontends/strategies/strategy_config.hpp"
 
@@ -96,6 +101,39 @@ TEST(StrategyConfig, ARangeErrorNamesTheLineOfItsKey) {
   // Validated with the anchor's section, not later without a file.
   const std::string sigma = errorOf("anchor:\n  mode: gt-first\n  first_pose_sigma_m: 0\n");
   EXPECT_NE(sigma.find("test.yaml:3:"), std::string::npos) << sigma;
+}
+
+// Every numeric key of the shipped fusion.yaml, set to each of a few bad values in place: an
+// error must name that key (section.key, as the file spells it) at its own line, never the
+// section's or another key's.
+TEST(StrategyConfig, EveryRangeErrorOfTheShippedFileNamesItsKeyAndLine) {
+  std::ifstream file(std::string(LCL_BUNDLED_DATA_DIR) + "/../config/fusion.yaml");
+  ASSERT_TRUE(file.good());
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(file, line);) lines.push_back(line);
+  const std::regex section_line(R"(^(\w+):.*)");
+  const std::regex key_line(R"(^  (\w+):\s*(-?[0-9][0-9.e-]*)\b.*)");
+  std::string section;
+  int rejected = 0;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    std::smatch match;
+    if (std::regex_match(lines[i], match, section_line)) section = match[1];
+    if (!std::regex_match(lines[i], match, key_line)) continue;
+    const std::string key = section + "." + match[1].str();
+    for (const std::string bad : {"-1", "0", "1e12"}) {
+      std::vector<std::string> edited = lines;
+      edited[i] = "  " + match[1].str() + ": " + bad;
+      std::ostringstream text;
+      for (const std::string& line : edited) text << line << "\n";
+      const std::string error = errorOf(text.str());
+      if (error.empty()) continue;
+      ++rejected;
+      EXPECT_NE(error.find("test.yaml:" + std::to_string(i + 1) + ": key '" + key + "'"),
+                std::string::npos)
+          << key << " = " << bad << ": " << error;
+    }
+  }
+  EXPECT_GT(rejected, 40);  // the file's numeric keys mostly have a range
 }
 
 TEST(StrategyConfig, RejectsAComplexKeyWithItsLine) {

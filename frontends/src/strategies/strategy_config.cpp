@@ -51,9 +51,10 @@ class SectionReader {
     try {
       validate_fn();
     } catch (const InvalidArgument& e) {
-      fail(nodeNamedIn(e.what()), "section '" +
-                                      (section_.empty() ? std::string("top level") : section_) +
-                                      "': " + e.what());
+      const std::string* key = keyNamedIn(e.what());
+      if (key) fail(node_[*key], "key '" + qualified(key->c_str()) + "': " + e.what());
+      fail(node_, "section '" + (section_.empty() ? std::string("top level") : section_) +
+                      "': " + e.what());
     }
   }
 
@@ -90,22 +91,42 @@ class SectionReader {
   std::string qualified(const char* key) const {
     return section_.empty() ? std::string(key) : section_ + "." + key;
   }
-  /// The value of the key of this section that `message` names first (the longest of those
-  /// starting there), or the section: "min_inliers must be in [1, num_samples = 8]" is about
-  /// min_inliers.
-  YAML::Node nodeNamedIn(const std::string& message) const {
+  /// The key given in this section that `message` names first (the longest of those starting
+  /// there), or null: "min_inliers must be in [1, num_samples = 8]" is about min_inliers. A key
+  /// is also found by its name without the unit ("rmse_ref" for rmse_ref_m, as the parameter
+  /// structs name their fields) and with spaces for underscores ("kernel parameter").
+  const std::string* keyNamedIn(const std::string& message) const {
     const std::string* best = nullptr;
     std::size_t best_at = std::string::npos;
+    std::size_t best_length = 0;
     for (const std::string& key : known_) {
       if (!node_ || !node_[key]) continue;
-      const std::size_t at = message.find(key);
-      if (at == std::string::npos) continue;
-      if (!best || at < best_at || (at == best_at && key.size() > best->size())) {
-        best = &key;
-        best_at = at;
+      for (const std::string& name : spellingsOf(key)) {
+        const std::size_t at = message.find(name);
+        if (at == std::string::npos) continue;
+        if (!best || at < best_at || (at == best_at && name.size() > best_length)) {
+          best = &key;
+          best_at = at;
+          best_length = name.size();
+        }
       }
     }
-    return best ? node_[*best] : node_;
+    return best;
+  }
+  static std::vector<std::string> spellingsOf(const std::string& key) {
+    std::vector<std::string> names{key};
+    for (const char* unit : {"_rad", "_m", "_frames", "_s"}) {
+      const std::size_t n = std::strlen(unit);
+      if (key.size() > n && key.compare(key.size() - n, n, unit) == 0) {
+        names.push_back(key.substr(0, key.size() - n));
+      }
+    }
+    for (std::size_t k = 0, count = names.size(); k < count; ++k) {
+      std::string spaced = names[k];
+      std::replace(spaced.begin(), spaced.end(), '_', ' ');
+      if (spaced != names[k]) names.push_back(spaced);
+    }
+    return names;
   }
   [[noreturn]] void fail(const YAML::Node& node, const std::string& problem) const {
     const YAML::Mark mark = node ? node.Mark() : YAML::Mark::null_mark();

@@ -34,4 +34,7 @@ inline constexpr int kRotationOffset = 0;
 /// Index of the translation part in an SE3 tangent vector `xi = [omega; v]`.
 inline constexpr int kTranslationOffset = 3;
 
+/// pi, to the precision of a double.
+inline constexpr double kPi = 3.14159265358979323846;
+
 }  // namespace lcl

@@ -19,9 +19,6 @@
 namespace lcl {
 namespace testing {
 
-/// pi, to the precision of a double.
-inline constexpr double kPi = 3.14159265358979323846;
-
 /// Uniform on the unit sphere.
 inline Vector3 randomUnitVector(std::mt19937& rng) {
   std::normal_distribution<double> normal(0.0, 1.0);
