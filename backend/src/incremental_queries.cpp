@@ -20,9 +20,9 @@ const VarNode& nodeOf(const IncrementalSmoother::State& s, Key key) {
 
 }  // namespace
 
-void IncrementalSmoother::throwTypeMismatch(Key key) {
-  throw TypeMismatch("IncrementalSmoother::estimate: variable " + key.toString() +
-                     " holds another type");
+void IncrementalSmoother::throwTypeMismatch(Key key, const Value& held, const char* wanted) {
+  throw TypeMismatch("IncrementalSmoother::estimate: variable " + key.toString() + " holds a " +
+                     typeName(held) + ", read as a " + wanted);
 }
 
 Values IncrementalSmoother::estimate() const {

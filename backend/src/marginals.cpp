@@ -29,7 +29,7 @@ Marginals::~Marginals() = default;
 Marginals::Marginals(Marginals&&) noexcept = default;
 Marginals& Marginals::operator=(Marginals&&) noexcept = default;
 
-MatrixX Marginals::covariance(Key key) const { return jointCovariance({key}); }
+MatrixX Marginals::marginalCovariance(Key key) const { return jointCovariance({key}); }
 
 MatrixX Marginals::jointCovariance(const KeyVector& keys) const {
   const internal::NormalEquations& system = impl_->system;

@@ -222,7 +222,17 @@ TEST(IncrementalSmoother, EstimateOfUnknownKeyOrWrongType) {
   Values values;
   values.insert(Key(1), SE3());
   smoother.update({std::make_shared<PriorFactor>(Key(1), SE3(), kOdo)}, values);
-  EXPECT_THROW(smoother.estimate<SO3>(Key(1)), TypeMismatch);
+  try {
+    smoother.estimate<SO3>(Key(1));
+    FAIL() << "no exception";
+  } catch (const TypeMismatch& e) {
+    EXPECT_NE(std::string(e.what()).find(Key(1).toString() + " holds a SE3, read as a SO3"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_TRUE(smoother.estimate<SE3>(Key(1)).isApprox(SE3(), 1e-12));
+  // update() with no arguments is one more step on what is there.
+  EXPECT_NO_THROW(smoother.update());
   EXPECT_TRUE(smoother.estimate<SE3>(Key(1)).isApprox(SE3(), 1e-12));
 }
 

@@ -73,7 +73,7 @@ TEST_P(IncrementalOrdering, MarginalsMatchBatch) {
   // estimate up to the (zero) delta.
   const Marginals marginals(g.all(), estimate);
   for (int i : {0, 13, 27, 39}) {
-    const MatrixX expected = marginals.covariance(Key(i));
+    const MatrixX expected = marginals.marginalCovariance(Key(i));
     const MatrixX actual = smoother.marginalCovariance(Key(i));
     EXPECT_LT((actual - expected).norm(), 1e-6 * expected.norm()) << "x" << i;
   }

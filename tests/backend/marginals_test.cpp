@@ -21,7 +21,7 @@ TEST(Marginals, SinglePriorGivesItsCovariance) {
   Values values;
   values.insert(X(0), T);
   const Marginals marginals(graph, values);
-  EXPECT_TRUE(marginals.covariance(X(0)).isApprox(covariance, 1e-10));
+  EXPECT_TRUE(marginals.marginalCovariance(X(0)).isApprox(covariance, 1e-10));
 }
 
 /// Dense H = sum J^T J from the factors' own linearizations, in the order of `keys`.
@@ -48,7 +48,8 @@ TEST(Marginals, MatchDenseInverseOnASmallGraph) {
   const MatrixX covariance = denseInformation(p.graph, optimum, keys).inverse();
   const Marginals marginals(p.graph, optimum);
   for (std::size_t k = 0; k < keys.size(); ++k) {
-    EXPECT_TRUE(marginals.covariance(keys[k]).isApprox(covariance.block(6 * k, 6 * k, 6, 6), 1e-8))
+    EXPECT_TRUE(
+        marginals.marginalCovariance(keys[k]).isApprox(covariance.block(6 * k, 6 * k, 6, 6), 1e-8))
         << keys[k];
   }
   // Joint blocks, in the requested (not sorted) order.
@@ -60,15 +61,25 @@ TEST(Marginals, MatchDenseInverseOnASmallGraph) {
 TEST(Marginals, UncertaintyGrowsAwayFromThePrior) {
   const TestProblem p = noisyLoop(11, 0.02);
   const Marginals marginals(p.graph, p.initial);
-  EXPECT_LT(marginals.covariance(X(1)).trace(), marginals.covariance(X(5)).trace());
+  EXPECT_LT(marginals.marginalCovariance(X(1)).trace(), marginals.marginalCovariance(X(5)).trace());
 }
 
 TEST(Marginals, ErrorsNameTheKey) {
   const TestProblem p = noisyLoop(5, 0.02);
   const Marginals marginals(p.graph, p.initial);
-  EXPECT_THROW(marginals.covariance(X(99)), KeyNotFound);
+  try {
+    marginals.marginalCovariance(X(99));
+    FAIL() << "no exception";
+  } catch (const KeyNotFound& e) {
+    EXPECT_NE(std::string(e.what()).find(X(99).toString()), std::string::npos) << e.what();
+  }
   const TestProblem gauge_free = noisyLoop(5, 0.02, /*with_prior=*/false);
-  EXPECT_THROW(Marginals(gauge_free.graph, gauge_free.initial), IndeterminantSystem);
+  try {
+    Marginals(gauge_free.graph, gauge_free.initial);
+    FAIL() << "no exception";
+  } catch (const IndeterminantSystem& e) {
+    EXPECT_NE(std::string(e.what()).find("prior"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

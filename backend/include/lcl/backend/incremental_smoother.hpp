@@ -116,7 +116,9 @@ class IncrementalSmoother {
   /// factor, a key repeated in one factor, a variable of more than 6 tangent entries),
   /// NumericalError (a non-finite value, residual or Jacobian), IndeterminantSystem (a
   /// singular system, message names the variable); the state is then unchanged.
-  UpdateResult update(const std::vector<FactorPtr>& new_factors, const Values& new_values,
+  /// `update()` with no arguments runs one more step on what is there (relinearization when
+  /// due, back-substitution).
+  UpdateResult update(const std::vector<FactorPtr>& new_factors = {}, const Values& new_values = {},
                       const std::vector<FactorId>& factors_to_remove = {});
 
   /// The current estimate `theta ⊕ delta` of every variable.
@@ -126,7 +128,7 @@ class IncrementalSmoother {
   T estimate(Key key) const {
     const Value value = estimateValue(key);
     const T* typed = std::get_if<T>(&value);
-    if (!typed) throwTypeMismatch(key);
+    if (!typed) throwTypeMismatch(key, value, typeNameOf<T>());
     return *typed;
   }
   /// The current estimate of `key` whatever its type; throws KeyNotFound.
@@ -155,7 +157,7 @@ class IncrementalSmoother {
   struct State;
 
  private:
-  [[noreturn]] static void throwTypeMismatch(Key key);
+  [[noreturn]] static void throwTypeMismatch(Key key, const Value& held, const char* wanted);
 
   std::unique_ptr<State> state_;
 };

@@ -19,7 +19,7 @@ class Marginals {
   Marginals& operator=(Marginals&&) noexcept;
 
   /// Marginal covariance of `key` (tangentDim x tangentDim). Throws KeyNotFound.
-  MatrixX covariance(Key key) const;
+  MatrixX marginalCovariance(Key key) const;
   /// Joint covariance of `keys`, blocks in the given order. Throws KeyNotFound.
   MatrixX jointCovariance(const KeyVector& keys) const;
 
