@@ -1,6 +1,7 @@
 // Every factor's analytic Jacobians against central differences through retract: at the hard
-// poses (identity, 1e-8 rad, near pi, 100 m / > 1 rad), with residuals near pi, and at 150
-// seeded random points with large residuals.
+// poses (identity, 1e-8 rad, both sides of the 1e-2 rad series switch, near pi, 100 m / > 1
+// rad), with residuals near pi, and at 150 seeded random points with large residuals; and its
+// linearize() (whitening with a full covariance, each robust kernel, the loss gradient).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -122,6 +123,13 @@ TEST(FactorJacobiansTest, LoopClosureFactor) {
     const lcl::LoopClosureFactor factor(X(0), X(1), T_i_j, poseNoise());
     EXPECT_TRUE(jacobiansNear(factor, twoPoses(pair.a, pair.b)));
   }
+  for (const auto& hard : residualPoses()) {  // residual = Log(hard.T)
+    SCOPED_TRACE(hard.name);
+    const SE3 T_world_i = lcl::testing::randomPose(rng, 50.0, 3.0);
+    const SE3 T_i_j = lcl::testing::randomPose(rng, 20.0, 3.0);
+    const lcl::LoopClosureFactor factor(X(0), X(1), T_i_j, poseNoise());
+    EXPECT_TRUE(jacobiansNear(factor, twoPoses(T_world_i, T_world_i * T_i_j * hard.T)));
+  }
 }
 
 TEST(FactorJacobiansTest, PositionPriorFactor) {
@@ -151,6 +159,87 @@ TEST(FactorJacobiansTest, ScrPriorFactor) {
     SCOPED_TRACE(hard.name);
     EXPECT_TRUE(jacobiansNear(lcl::ScrPriorFactor(X(0), SE3(), fit, model), onePose(hard.T)));
   }
+}
+
+// A random full (correlated) covariance over n axes, sigmas 0.05 .. 0.5.
+NoiseModel correlatedNoise(std::mt19937& rng, int n) {
+  std::uniform_real_distribution<double> entry(-0.2, 0.2);
+  lcl::MatrixX A(n, n);
+  for (int k = 0; k < n * n; ++k) A.data()[k] = entry(rng);
+  A += 0.1 * lcl::MatrixX::Identity(n, n);
+  return NoiseModel::FromCovariance(A * A.transpose() + 0.0025 * lcl::MatrixX::Identity(n, n));
+}
+
+// What the optimizers see, linearize(): whitened with a full covariance, weighted by each
+// kernel (parameters 0.5 and 5 so that residuals fall on both sides of each kernel's knee),
+// and J^T r equal to the loss gradient, for every factor at the hard poses and random points.
+TEST(FactorJacobiansTest, LinearizationWithFullCovarianceAndEachKernel) {
+  std::mt19937 rng(11);
+  std::vector<lcl::RobustKernelPtr> kernels = {nullptr};
+  for (const char* name : {"huber", "cauchy", "geman_mcclure", "tukey", "dcs"}) {
+    for (const double parameter : {0.5, 5.0})
+      kernels.push_back(lcl::makeRobustKernel(name, parameter));
+  }
+  lcl::ScrFit fit;
+  fit.inlier_ratio = 0.4;
+  fit.inlier_rmse = 0.9;
+  fit.num_points = 500;
+  const auto scr_model = lcl::ScrCovarianceModel::ScaledBase();
+  std::vector<PosePair> pairs = posePairs();
+  pairs.resize(pairs.size() - kRandomTrials + 30);  // the hard pairs and 30 random ones
+  int checked = 0;
+  for (const PosePair& pair : pairs) {
+    for (const lcl::RobustKernelPtr& kernel : kernels) {
+      SCOPED_TRACE(pair.name + " kernel " + (kernel ? kernel->name() : std::string("none")));
+      const NoiseModel pose_noise = correlatedNoise(rng, 6).withKernel(kernel);
+      const NoiseModel position_noise = correlatedNoise(rng, 3).withKernel(kernel);
+      const SE3 T_i_j = lcl::testing::randomPose(rng, 20.0, 3.0);
+      const Values one = onePose(pair.b);
+      const Values two = twoPoses(pair.a, pair.b);
+      const lcl::PriorFactor prior(X(0), pair.a, pose_noise);
+      const lcl::PositionPriorFactor position(X(0), pair.a.translation(), position_noise);
+      const lcl::ScrPriorFactor scr(X(0), pair.a, fit, scr_model, kernel);
+      const lcl::BetweenFactor between(X(0), X(1), T_i_j, pose_noise);
+      const lcl::LoopClosureFactor loop(X(0), X(1), T_i_j, pose_noise.withKernel(nullptr), kernel);
+      EXPECT_TRUE(lcl::testing::factorLinearizationNear(prior, one, kTol, stepFor(prior, one)));
+      EXPECT_TRUE(lcl::testing::factorLinearizationNear(position, one, kTol));
+      EXPECT_TRUE(lcl::testing::factorLinearizationNear(scr, one, kTol, stepFor(scr, one)));
+      EXPECT_TRUE(lcl::testing::factorLinearizationNear(between, two, kTol, stepFor(between, two)));
+      EXPECT_TRUE(lcl::testing::factorLinearizationNear(loop, two, kTol, stepFor(loop, two)));
+      checked += 5;
+    }
+  }
+  EXPECT_GT(checked, 1000);
+}
+
+// The linearization check must catch whitening in the wrong order (J R instead of R J), which
+// factorJacobiansNear (unwhitened) cannot see.
+class TransposedWhiteningPrior final : public lcl::UnaryFactor<6, SE3> {
+ public:
+  explicit TransposedWhiteningPrior(NoiseModel noise) : UnaryFactor(X(0), std::move(noise)) {}
+  Residual evaluateError(const SE3& T, Jacobian1* J) const override {
+    const Vector6 r = T.Log();
+    if (J) *J = SE3::rightJacobianInverse(r);
+    return r;
+  }
+  void linearize(const Values& values, lcl::LinearizedFactor& out) const override {
+    Jacobian1 J;
+    const Residual r = evaluateError(values.at<SE3>(X(0)), &J);
+    out.residual = noiseModel().whiten(r);
+    out.jacobians = {J * noiseModel().sqrtInformation()};
+  }
+};
+
+TEST(FactorJacobiansTest, LinearizationCheckerRejectsWhiteningInTheWrongOrder) {
+  std::mt19937 rng(3);
+  const TransposedWhiteningPrior factor(correlatedNoise(rng, 6));
+  const Values values = onePose(SE3(SO3::Exp(Vector3(0.4, -0.3, 0.8)), Vector3(3.0, 1.0, -2.0)));
+  EXPECT_TRUE(lcl::testing::factorJacobiansNear(factor, values, kTol));
+  const ::testing::AssertionResult result =
+      lcl::testing::factorLinearizationNear(factor, values, kTol);
+  EXPECT_FALSE(result);
+  EXPECT_NE(std::string(result.message()).find("whitened Jacobian"), std::string::npos)
+      << result.message();
 }
 
 // The checker must catch a Jacobian that is right only at zero error (GTSAM's prior, J = I).

@@ -15,6 +15,9 @@
 /// Near pi a Log-based residual wraps: if a residual's rotation angle is within h of pi the
 /// numerical Jacobian is meaningless; use `factorJacobiansNear(..., h)` with h < pi - angle.
 ///
+/// `factorLinearizationNear` checks `linearize()` itself (whitening, robust kernel scale, and
+/// the loss gradient) the same way.
+///
 /// This header also brings in random_poses.hpp (seeded poses, the hard-pose list) and
 /// lie_group_testing.hpp (generic SO3/SE3 property checks).
 /// Note: the namespace is `lcl::testing`; inside `using namespace lcl;` write `::testing::`
@@ -22,6 +25,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <vector>
 
 #include "lcl/core/factor.hpp"
@@ -73,6 +77,61 @@ inline ::testing::AssertionResult factorJacobiansNear(const NoiseModelFactor& fa
     const std::string what = "Jacobian w.r.t. " + factor.keys()[k].toString();
     ::testing::AssertionResult result = matricesNear(analytic[k], numeric[k], tol, what);
     if (!result) return result << "\nresidual: " << r.transpose();
+  }
+  return ::testing::AssertionSuccess();
+}
+
+/// Checks what the optimizers use, `factor.linearize(values)`, against the factor's own
+/// residual and numerical differences, with its noise model and kernel: the residual is
+/// `s R r` and each Jacobian block `s R J` (R the square-root information, s the kernel's IRLS
+/// scale at `||R r||`, J central differences of the unwhitened residual), and `J^T r` of the
+/// linearization is the gradient of `factor.error` (central differences of the loss itself,
+/// so a whitening order or kernel-weight bug shows even where J is right).
+inline ::testing::AssertionResult factorLinearizationNear(const NoiseModelFactor& factor,
+                                                          const Values& values, double tol,
+                                                          double h = 1e-6) {
+  LinearizedFactor linearized;
+  factor.linearize(values, linearized);
+  const MatrixX& R = factor.noiseModel().sqrtInformation();
+  const VectorX r_white = R * factor.unwhitenedError(values);
+  const double s = factor.noiseModel().robustScale(r_white.norm());
+  ::testing::AssertionResult result =
+      matricesNear(linearized.residual, s * r_white, tol, "whitened residual");
+  if (!result) return result;
+  if (linearized.jacobians.size() != factor.keys().size()) {
+    return ::testing::AssertionFailure() << linearized.jacobians.size() << " Jacobian blocks for "
+                                         << factor.keys().size() << " keys";
+  }
+  const std::vector<MatrixX> numeric = numericalJacobians(factor, values, h);
+  for (std::size_t k = 0; k < numeric.size(); ++k) {
+    const Key key = factor.keys()[k];
+    result = matricesNear(linearized.jacobians[k], s * R * numeric[k], tol,
+                          "whitened Jacobian w.r.t. " + key.toString());
+    if (!result) return result;
+    const Value& x = values.valueAt(key);
+    const int n = tangentDim(x);
+    VectorX gradient(n);
+    Values perturbed = values;
+    for (int i = 0; i < n; ++i) {
+      const VectorX d = h * VectorX::Unit(n, i);
+      perturbed.update(key, retract(x, d));
+      const double e_plus = factor.error(perturbed);
+      perturbed.update(key, retract(x, -d));
+      const double e_minus = factor.error(perturbed);
+      gradient(i) = (e_plus - e_minus) / (2.0 * h);
+    }
+    // The rounding error of a central difference of the loss grows with the loss itself.
+    const VectorX linearized_gradient = linearized.jacobians[k].transpose() * linearized.residual;
+    const double rounding = 1e-14 * std::abs(factor.error(values)) / h;
+    for (int i = 0; i < n; ++i) {
+      const double difference = std::abs(linearized_gradient(i) - gradient(i));
+      if (difference > tol * (1.0 + std::abs(gradient(i))) + rounding) {
+        return ::testing::AssertionFailure()
+               << "gradient J^T r of the loss w.r.t. " << key.toString() << ", entry " << i
+               << ": linearization " << linearized_gradient(i) << ", numerical " << gradient(i)
+               << " (rounding allowance " << rounding << ")";
+      }
+    }
   }
   return ::testing::AssertionSuccess();
 }

@@ -1,8 +1,9 @@
 #pragma once
 /// @file random_poses.hpp
 /// Seeded random rotations, poses and tangent vectors, and the standard list of "hard" poses
-/// every Lie-group and factor test runs through: identity, 1e-8 rad, rotations 1e-6..1e-3 rad
-/// short of pi about several axes, and a large pose (100 m, > 1 rad).
+/// every Lie-group and factor test runs through: identity, 1e-8 rad, angles on both sides of
+/// the small-angle series switch (1e-2 rad), rotations 1e-6..1e-3 rad short of pi about
+/// several axes, and a large pose (100 m, > 1 rad).
 ///
 /// Every generator takes the caller's `std::mt19937`, so a test is reproducible from its seed.
 /// Near pi, `Log` wraps (an angle pi + d comes back as pi - d about the opposite axis): a central
@@ -89,6 +90,12 @@ inline std::vector<HardPose> hardPoses() {
       {"z", Vector3::UnitZ()},
       {"xyz", Vector3(1.0, 1.0, 1.0).normalized()},
       {"oblique", Vector3(0.3, -0.8, 0.5).normalized()}};
+  // Both sides of the small-angle switch of the Lie-group series (1e-2 rad in so3.cpp and
+  // se3.cpp), and inside the series, with 100 m translations so that coupling terms count.
+  for (const double angle : {1e-2 - 1e-9, 1e-2 + 1e-9, 5e-3, 1e-4}) {
+    poses.push_back({"rot_" + std::to_string(angle) + "_t_100m",
+                     SE3(SO3::Exp(angle * oblique), Vector3(100.0, -60.0, 30.0))});
+  }
   for (const double margin : {1e-3, 1e-4, 1e-5, 1e-6}) {
     for (const auto& [axis_name, axis] : axes) {
       const SO3 R = SO3::Exp((kPi - margin) * axis);
