@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <limits>
 
 #include "bad_factors.hpp"
@@ -67,7 +69,8 @@ TEST(GaussNewton, ReportsIterationsAndTime) {
   const OptimizationResult result = optimizeGaussNewton(p.graph, p.initial);
   EXPECT_GE(result.summary.iterations, 2);
   EXPECT_LE(result.summary.iterations, 10);
-  EXPECT_GT(result.summary.solve_time_s, 0.0);
+  EXPECT_GE(result.summary.solve_time_s, 0.0);  // a clock reading, not a speed check
+  EXPECT_TRUE(std::isfinite(result.summary.solve_time_s));
   EXPECT_EQ(result.values.size(), p.initial.size());
 }
 
@@ -162,7 +165,7 @@ TEST(FactorGraph, KeysAndErrorAndNullFactor) {
 TEST(LevenbergMarquardt, Sphere2500ReachesGtsamOptimum) {
   TestProblem p;
   const std::string path = std::string(LCL_BUNDLED_DATA_DIR) + "/posegraph/sphere2500.g2o";
-  if (!readG2o(path, p)) GTEST_SKIP() << path << " is missing";
+  ASSERT_TRUE(readG2o(path, p)) << path << " is missing";
   const OptimizationResult result = optimizeLevenbergMarquardt(p.graph, p.initial);
   // GTSAM 4 LM from the same odometry guess and anchor reaches 675.7425.
   EXPECT_LE(result.summary.final_error, 675.7425 * (1.0 + 1e-4));

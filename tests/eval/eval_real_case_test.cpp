@@ -8,6 +8,7 @@
 #include "lcl/eval/metrics.hpp"
 #include "lcl/eval/plot.hpp"
 #include "lcl/io/scr_poses.hpp"
+#include "shared_data.hpp"
 
 namespace lcl::eval {
 namespace {
@@ -20,9 +21,7 @@ class KittiSglocCase : public ::testing::Test {
  protected:
   void SetUp() override {
     for (const char* name : {"gt.tum", "slam.tum", "scr.tum"}) {
-      if (!std::ifstream(caseFile(name)).good()) {
-        GTEST_SKIP() << "shared data file missing: " << caseFile(name);
-      }
+      LCL_SKIP_UNLESS_SHARED_FILE(caseFile(name));
     }
     gt_ = io::readTrajectory(caseFile("gt.tum"));
     slam_ = io::readTrajectory(caseFile("slam.tum"));

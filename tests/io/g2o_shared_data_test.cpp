@@ -7,6 +7,7 @@
 
 #include "lcl/core/exceptions.hpp"
 #include "lcl/io/g2o.hpp"
+#include "shared_data.hpp"
 
 namespace lcl::io {
 namespace {
@@ -15,13 +16,9 @@ std::string sharedGraph(const std::string& name) {
   return std::string(LCL_SHARED_DATA_DIR) + "/posegraph/" + name;
 }
 
-#define LCL_REQUIRE_FILE(path)        \
-  if (!std::filesystem::exists(path)) \
-  GTEST_SKIP() << "shared data file " << (path) << " is missing (expected ../shared/data)"
-
 TEST(G2oSharedData, CubicleIsRejectedWithoutRepair) {
   const std::string path = sharedGraph("cubicle.g2o");
-  LCL_REQUIRE_FILE(path);
+  LCL_SKIP_UNLESS_SHARED_FILE(path);
   try {
     readG2o(path);
     FAIL() << "cubicle's indefinite information was accepted";
@@ -33,7 +30,7 @@ TEST(G2oSharedData, CubicleIsRejectedWithoutRepair) {
 
 TEST(G2oSharedData, CubicleRepairCounts5021Edges) {
   const std::string path = sharedGraph("cubicle.g2o");
-  LCL_REQUIRE_FILE(path);
+  LCL_SKIP_UNLESS_SHARED_FILE(path);
   G2oReadOptions options;
   options.repair_information = true;
   const G2oGraph graph = readG2o(path, options);
@@ -45,7 +42,7 @@ TEST(G2oSharedData, CubicleRepairCounts5021Edges) {
 
 TEST(G2oSharedData, ParkingGarageNearlySingularEdgesAreAccepted) {
   const std::string path = sharedGraph("parking-garage.g2o");
-  LCL_REQUIRE_FILE(path);
+  LCL_SKIP_UNLESS_SHARED_FILE(path);
   const G2oGraph graph = readG2o(path);
   EXPECT_EQ(graph.values.size(), 1661u);
   ASSERT_EQ(graph.edges.size(), 6275u);
@@ -64,7 +61,7 @@ TEST(G2oSharedData, ParkingGarageNearlySingularEdgesAreAccepted) {
 }
 
 TEST(G2oSharedData, EveryBenchmarkFileReads) {
-  LCL_REQUIRE_FILE(sharedGraph(""));
+  LCL_SKIP_UNLESS_SHARED_FILE(sharedGraph(""));
   for (const char* name : {"sphere2500.g2o", "torus3D.g2o", "smallGrid3D.g2o", "tinyGrid3D.g2o",
                            "sphere_bignoise_vertex3.g2o", "pose3example.g2o"}) {
     const std::string path = sharedGraph(name);

@@ -3,6 +3,7 @@
 
 #include "lcl/io/scr_poses.hpp"
 #include "lcl/io/trajectory.hpp"
+#include "shared_data.hpp"
 #include "trajectory_test_util.hpp"
 
 namespace lcl::io {
@@ -12,13 +13,10 @@ std::string sharedFile(const std::string& relative) {
   return std::string(LCL_SHARED_DATA_DIR) + "/" + relative;
 }
 
-#define SKIP_IF_MISSING(path) \
-  if (!testing_util::fileExists(path)) GTEST_SKIP() << "shared data file missing: " << (path)
-
 TEST(RealTrajectories, KittiCaseTumFiles) {
   for (const char* name : {"gt.tum", "slam.tum", "scr.tum"}) {
     const std::string path = sharedFile(std::string("cases/kitti00_sgloc/") + name);
-    SKIP_IF_MISSING(path);
+    LCL_SKIP_UNLESS_SHARED_FILE(path);
     EXPECT_EQ(detectTrajectoryFormat(path), TrajectoryFormat::kTum) << name;
     const Trajectory trajectory = readTrajectory(path);
     EXPECT_EQ(trajectory.size(), 4541u) << name;
@@ -35,9 +33,9 @@ TEST(RealTrajectories, KittiGroundTruthWithTimesMatchesTheTumCopy) {
   const std::string kitti = sharedFile("kitti/gt/00.txt");
   const std::string times = sharedFile("kitti/times/00.txt");
   const std::string tum = sharedFile("cases/kitti00_sgloc/gt.tum");
-  SKIP_IF_MISSING(kitti);
-  SKIP_IF_MISSING(times);
-  SKIP_IF_MISSING(tum);
+  LCL_SKIP_UNLESS_SHARED_FILE(kitti);
+  LCL_SKIP_UNLESS_SHARED_FILE(times);
+  LCL_SKIP_UNLESS_SHARED_FILE(tum);
   TrajectoryReadOptions options;
   options.kitti_times_path = times;
   const Trajectory from_kitti = readTrajectory(kitti, options);
@@ -53,7 +51,7 @@ TEST(RealTrajectories, KittiGroundTruthWithTimesMatchesTheTumCopy) {
 
 TEST(RealTrajectories, NcltGroundTruthCsv) {
   const std::string path = sharedFile("nclt/groundtruth_2012-01-22_at_velodyne_5hz.csv");
-  SKIP_IF_MISSING(path);
+  LCL_SKIP_UNLESS_SHARED_FILE(path);
   const Trajectory trajectory = readTrajectory(path);
   ASSERT_EQ(trajectory.size(), 25998u);
   EXPECT_NEAR(trajectory[0].t, 1327250114.805761, 1e-6);
@@ -65,7 +63,7 @@ TEST(RealTrajectories, NcltGroundTruthCsv) {
 
 TEST(RealTrajectories, MulranKittiLayoutWithoutTimes) {
   const std::string path = sharedFile("mulran/DCC_01_gt.txt");
-  SKIP_IF_MISSING(path);
+  LCL_SKIP_UNLESS_SHARED_FILE(path);
   const Trajectory trajectory = readTrajectory(path);
   ASSERT_EQ(trajectory.size(), 5542u);
   EXPECT_DOUBLE_EQ(trajectory[10].t, 1.0);

@@ -10,6 +10,7 @@
 #include "lcl/sim/drift_model.hpp"
 #include "lcl/sim/scr_error_model.hpp"
 #include "lcl/sim/trajectory_error.hpp"
+#include "shared_data.hpp"
 
 namespace lcl::sim {
 namespace {
@@ -26,14 +27,9 @@ Trajectory load(const std::string& path) {
   return out;
 }
 
-#define SKIP_UNLESS_PRESENT(path)                                                    \
-  if (!std::filesystem::exists(path)) {                                              \
-    GTEST_SKIP() << "shared data file " << (path) << " is missing (../shared/data)"; \
-  }
-
 TEST(RealTrajectories, SglocProfileOnKitti00) {
   const std::string path = sharedFile("kitti/gt/00.txt");
-  SKIP_UNLESS_PRESENT(path);
+  LCL_SKIP_UNLESS_SHARED_FILE(path);
   const Trajectory gt = load(path);
   ScrErrorParams p = sglocProfile();
   p.yaw_axis_body = dominantRotationAxis(gt);
@@ -44,7 +40,7 @@ TEST(RealTrajectories, SglocProfileOnKitti00) {
 
 TEST(RealTrajectories, LightlocCrossProfileOnMulranDcc01) {
   const std::string path = sharedFile("mulran/DCC_01_gt.txt");
-  SKIP_UNLESS_PRESENT(path);
+  LCL_SKIP_UNLESS_SHARED_FILE(path);
   const Trajectory gt = load(path);
   ScrErrorParams p = lightlocCrossProfile();
   p.yaw_axis_body = dominantRotationAxis(gt);
@@ -57,7 +53,7 @@ TEST(RealTrajectories, LightlocCrossProfileOnMulranDcc01) {
 
 TEST(RealTrajectories, KittiYawAxisIsCameraMinusY) {
   const std::string path = sharedFile("kitti/gt/05.txt");
-  SKIP_UNLESS_PRESENT(path);
+  LCL_SKIP_UNLESS_SHARED_FILE(path);
   const Vector3 axis = dominantRotationAxis(load(path));
   EXPECT_NEAR(std::abs(axis.y()), 1.0, 1e-12) << axis.transpose();
 }
@@ -65,8 +61,8 @@ TEST(RealTrajectories, KittiYawAxisIsCameraMinusY) {
 TEST(RealTrajectories, RebasedSimpleOdometryAndSyntheticDriftOnKitti05) {
   const std::string gt_path = sharedFile("kitti/gt/05.txt");
   const std::string odom_path = sharedFile("kitti/simple/05.txt");
-  SKIP_UNLESS_PRESENT(gt_path);
-  SKIP_UNLESS_PRESENT(odom_path);
+  LCL_SKIP_UNLESS_SHARED_FILE(gt_path);
+  LCL_SKIP_UNLESS_SHARED_FILE(odom_path);
   const Trajectory gt = load(gt_path);
   // A window that does not start at the sequence start: both must be re-based there.
   const Trajectory gt_part(gt.begin() + 500, gt.end());

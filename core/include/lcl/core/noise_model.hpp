@@ -2,8 +2,9 @@
 /// @file noise_model.hpp
 /// Gaussian noise on a residual, optionally wrapped in a robust kernel. Internally one
 /// representation: a square-root information `R` with `R^T R = Σ^-1` (upper triangular
-/// unless given as such to FromSqrtInformation), so that the whitened residual is `R r`. Build one from a covariance, an information
-/// matrix, a square-root information, per-axis sigmas or one sigma.
+/// unless given as such to FromSqrtInformation), so that the whitened residual is `R r`.
+/// Build one from a covariance, an information matrix, a square-root information, per-axis
+/// sigmas or one sigma.
 /// Covariances of poses are in the tangent order of conventions.hpp: [omega; v].
 
 #include <memory>
