@@ -62,14 +62,18 @@ void addEvalCommand(CLI::App& app) {
       "eval", "ATE/ARE, KITTI relative error (100 m, 100-800 m) and end-point error");
   cmd->add_option("--est", options->estimate, "estimated trajectory")->required();
   cmd->add_option("--gt", options->ground_truth, "ground-truth trajectory")->required();
-  cmd->add_option("--align", options->alignment, "none | first | se3 (default none)");
-  cmd->add_option("--est-format", options->estimate_format, "auto | tum | kitti | nclt | helipr");
-  cmd->add_option("--gt-format", options->ground_truth_format,
-                  "auto | tum | kitti | nclt | helipr");
+  const auto formats = CLI::IsMember({"auto", "tum", "kitti", "nclt", "helipr"});
+  cmd->add_option("--align", options->alignment, "none | first | se3 (default none)")
+      ->check(CLI::IsMember({"none", "first", "se3"}));
+  cmd->add_option("--est-format", options->estimate_format, "auto | tum | kitti | nclt | helipr")
+      ->check(formats);
+  cmd->add_option("--gt-format", options->ground_truth_format, "auto | tum | kitti | nclt | helipr")
+      ->check(formats);
   cmd->add_option("--est-times", options->estimate_times, "times file of a KITTI estimate");
   cmd->add_option("--gt-times", options->ground_truth_times, "times file of a KITTI ground truth");
   cmd->add_option("--assoc", options->association,
-                  "time | index (default: time, or index if a KITTI file has no times)");
+                  "time | index (default: time, or index if a KITTI file has no times)")
+      ->check(CLI::IsMember({"time", "index"}));
   cmd->add_option("--max-dt", options->max_time_difference_s,
                   "largest time difference of a pair (s, default 0.02)");
   cmd->add_option("--json", options->json, "also write the metrics to this JSON file");

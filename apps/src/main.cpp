@@ -1,7 +1,9 @@
 // The `lcl` command-line tool: loosely coupled fusion of SLAM and SCR poses, pose-graph
 // optimization and evaluation. `lcl --help` lists the subcommands.
+#include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include "commands.hpp"
 
@@ -15,7 +17,12 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    // A usage error: one line like every other error, exit code 2 as usage errors have.
+    std::string message = e.what();
+    std::replace(message.begin(), message.end(), '\n', ' ');
+    std::fprintf(stderr, "lcl: error: %s (--help lists the options)\n", message.c_str());
+    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "lcl: error: %s\n", e.what());
     return 1;

@@ -3,6 +3,7 @@ lcl_add_test(lcl_apps_tests
   SOURCES
     optimize_command_test.cpp
     fuse_command_test.cpp
-  LIBS lcl::io)
+    eval_command_test.cpp
+  LIBS lcl::io lcl::eval)
 target_compile_definitions(lcl_apps_tests PRIVATE LCL_CLI_PATH="$<TARGET_FILE:lcl>")
 add_dependencies(lcl_apps_tests lcl)

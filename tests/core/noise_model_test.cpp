@@ -82,10 +82,16 @@ TEST(NoiseModelTest, BadCovariancesThrowNumericalError) {
   MatrixX nearly_singular(2, 2);
   nearly_singular << 1, 1, 1, 1 + 1e-15;
   EXPECT_THROW(NoiseModel::FromSqrtInformation(nearly_singular), lcl::NumericalError);
-  EXPECT_NO_THROW(NoiseModel::FromSqrtInformation(1e-60 * MatrixX::Identity(3, 3)));
+  // Tiny but well conditioned, and not triangular: kept as given, R^T R the information.
+  const NoiseModel tiny = NoiseModel::FromSqrtInformation(1e-60 * MatrixX::Identity(3, 3));
+  EXPECT_TRUE(tiny.information().isApprox(1e-120 * MatrixX::Identity(3, 3)));
   MatrixX swap(2, 2);
-  swap << 0, 1, 1, 0;
-  EXPECT_NO_THROW(NoiseModel::FromSqrtInformation(swap));
+  swap << 0, 2, 3, 0;
+  const NoiseModel swapped = NoiseModel::FromSqrtInformation(swap);
+  EXPECT_TRUE(swapped.information().isApprox(swap.transpose() * swap));
+  const VectorX r = (VectorX(2) << 0.5, -1.5).finished();
+  EXPECT_NEAR(swapped.whiten(r).norm(), (swap * r).norm(), 1e-12);
+  EXPECT_NEAR(swapped.loss(r), 0.5 * (swap * r).squaredNorm(), 1e-12);
   EXPECT_THROW(NoiseModel::FromCovariance(MatrixX::Identity(3, 2)), lcl::InvalidArgument);
   EXPECT_THROW(NoiseModel::FromCovariance(MatrixX()), lcl::InvalidArgument);
 }

@@ -118,7 +118,12 @@ TEST(FitBasedCovarianceTest, BadFitsThrow) {
   lcl::FitCovarianceParams params = rawFit();
   params.sigma_floor_rotation = 0.01;
   params.sigma_floor_translation = 0.1;
-  EXPECT_NO_THROW(lcl::fitBasedCovariance(kPose, fit, params));  // floors rescue zero RMSE
+  // Floors rescue zero RMSE: a zero covariance becomes exactly the floors squared.
+  lcl::Vector6 floors_squared;
+  floors_squared << 1e-4, 1e-4, 1e-4, 1e-2, 1e-2, 1e-2;
+  EXPECT_TRUE(lcl::fitBasedCovariance(kPose, fit, params)
+                  .isApprox(lcl::Matrix6(floors_squared.asDiagonal()), 1e-9))
+      << lcl::fitBasedCovariance(kPose, fit, params);
 }
 
 TEST(ScrFitTest, ValidateNamesTheField) {
@@ -235,7 +240,9 @@ TEST(ScrPriorFactorTest, NoiseModelComesFromTheModel) {
   from_file.inlier_points_body.clear();  // as read from an SCR pose file
   EXPECT_THROW(lcl::ScrPriorFactor(lcl::symbols::X(1), kPose, from_file, fit_model),
                lcl::InvalidArgument);
-  EXPECT_NO_THROW(lcl::ScrPriorFactor(lcl::symbols::X(1), kPose, from_file, scaled_model));
+  const lcl::ScrPriorFactor c(lcl::symbols::X(1), kPose, from_file, scaled_model);
+  EXPECT_TRUE(c.noiseModel().covariance().isApprox(
+      lcl::scaledBaseCovariance(from_file, lcl::ScaledCovarianceParams()), 1e-8));
 }
 
 // Noiseless geometry + Gaussian point noise: T_est from alignRigid, raw fit-based covariance.

@@ -284,6 +284,7 @@ TEST(FusionPipeline, AnScrPoseThatIsNotFiniteCountsAsMissing) {
   for (const SE3& T : c.slam) pipeline.addFrame(T);
   const FusionResult r = pipeline.finish();
   EXPECT_EQ(ignored, 11u);
+  ASSERT_GT(r.summary.prior_frames.size(), 50u);
   for (std::size_t frame : r.summary.prior_frames) {
     EXPECT_FALSE(frame >= 200 && frame < 210) << frame;
     EXPECT_NE(frame, 220u);

@@ -16,7 +16,9 @@ namespace {
 TEST(ScrFitStats, StayInTheirRanges) {
   const Trajectory gt = testing::cityDrive(3000);
   for (const ScrErrorParams& profile : {sglocProfile(), lightlocCrossProfile()}) {
-    for (const ScrFrame& f : simulateScr(gt, profile).frames) {
+    const std::vector<ScrFrame> frames = simulateScr(gt, profile).frames;
+    ASSERT_EQ(frames.size(), gt.size());
+    for (const ScrFrame& f : frames) {
       EXPECT_GE(f.inlier_ratio, 0.0);
       EXPECT_LE(f.inlier_ratio, 1.0);
       EXPECT_GT(f.inlier_rmse_m, 0.0);
