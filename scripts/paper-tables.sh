@@ -81,7 +81,7 @@ case $table in
   5)
     echo "Tables 4-5 (turning key frames, Table 3 configurations). Case: $case_dir. Paper: NCLT."
     echo
-    echo "| keyframe_win_len / angle_thresh_rad / post_turn_skip_frames | key frames queried | after refinement | ATE | ARE | paper after refinement | paper ATE | paper ARE |"
+    echo "| keyframe_win_len / angle_thresh_rad / post_turn_skip_frames | SCR queries | priors after refinement | ATE | ARE | paper after refinement | paper ATE | paper ARE |"
     echo "| --- | --- | --- | --- | --- | --- | --- | --- |"
     i=0
     paper=("64 | 5.578 m | 3.391°" "93 | 3.588 m | 3.343°")

@@ -91,7 +91,7 @@ Metrics computeMetrics(const io::Trajectory& estimate, const io::Trajectory& gro
   const std::vector<SegmentError> segments =
       kittiSegmentErrors(paired.T_world_est, paired.T_world_gt, params.relative);
   m.rpe_100m = summarizeSegments(segments, 100.0);
-  m.rpe_all = summarizeSegments(segments);
+  m.rpe_100_800m = summarizeSegments(segments);
   m.end_point_error_m =
       (paired.T_world_est.back().translation() - paired.T_world_gt.back().translation()).norm();
   return m;
@@ -99,11 +99,17 @@ Metrics computeMetrics(const io::Trajectory& estimate, const io::Trajectory& gro
 
 JsonObject toJson(const Metrics& m) {
   JsonObject o;
-  o.add("alignment", toString(m.alignment)).add("association", toString(m.association));
+  o.add("alignment", toString(m.alignment));
+  const Vector3& t = m.T_gt_est.translation();
+  const Eigen::Quaterniond& q = m.T_gt_est.rotation().quaternion();
+  o.add("T_gt_est", JsonObject()
+                        .add("translation_m", std::vector<double>{t.x(), t.y(), t.z()})
+                        .add("quaternion_xyzw", std::vector<double>{q.x(), q.y(), q.z(), q.w()}));
+  o.add("association", toString(m.association));
   o.add("estimate_poses", m.estimate_poses).add("ground_truth_poses", m.ground_truth_poses);
   o.add("associated_poses", m.associated_poses);
   o.add("ate_m", statsJson(m.ate_m)).add("are_deg", statsJson(m.are_deg));
-  o.add("rpe_100m", relativeJson(m.rpe_100m)).add("rpe_100_800m", relativeJson(m.rpe_all));
+  o.add("rpe_100m", relativeJson(m.rpe_100m)).add("rpe_100_800m", relativeJson(m.rpe_100_800m));
   return o.add("end_point_error_m", m.end_point_error_m);
 }
 
@@ -120,8 +126,8 @@ std::string formatMetrics(const Metrics& m) {
                 toString(m.alignment), m.ate_m.mean, m.ate_m.median, m.ate_m.rmse, m.ate_m.max,
                 m.are_deg.mean, m.are_deg.median, m.are_deg.rmse, m.are_deg.max,
                 m.rpe_100m.translation_percent, m.rpe_100m.rotation_deg_per_100m,
-                m.rpe_100m.segments, m.rpe_all.translation_percent, m.rpe_all.rotation_deg_per_100m,
-                m.rpe_all.segments, m.end_point_error_m);
+                m.rpe_100m.segments, m.rpe_100_800m.translation_percent,
+                m.rpe_100_800m.rotation_deg_per_100m, m.rpe_100_800m.segments, m.end_point_error_m);
   return buffer;
 }
 

@@ -28,14 +28,14 @@ TEST(EvalCommand, PrintsAndWritesTheMetricsOfTheLibrary) {
   const TempDir dir;
   const std::string json = dir.file("metrics.json");
   const testing::CliRun run = runLcl(dir, {"eval", "--est", kDemo + "slam.tum", "--gt",
-                                           kDemo + "gt.tum", "--align", "first", "--json", json});
+                                           kDemo + "gt.tum", "--align", "se3", "--json", json});
   ASSERT_EQ(run.exit_code, 0) << run.err;
-  EXPECT_NE(run.out.find("2000 paired by time; alignment: first"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("2000 paired by time; alignment: se3"), std::string::npos) << run.out;
 
   const io::Trajectory estimate = io::readTrajectory(kDemo + "slam.tum");
   const io::Trajectory ground_truth = io::readTrajectory(kDemo + "gt.tum");
   eval::MetricsParams params;
-  params.alignment = eval::Alignment::kFirstPose;
+  params.alignment = eval::Alignment::kSe3;
   const eval::Metrics expected = eval::computeMetrics(estimate, ground_truth, params);
   ASSERT_GT(expected.ate_m.mean, 0.1);  // SLAM drifts on the demo case
   EXPECT_NE(run.out.find(eval::formatMetrics(expected)), std::string::npos) << run.out;
@@ -44,7 +44,13 @@ TEST(EvalCommand, PrintsAndWritesTheMetricsOfTheLibrary) {
                              expected.end_point_error_m}) {
     EXPECT_NE(text.find(printed(value)), std::string::npos) << printed(value) << " in\n" << text;
   }
-  EXPECT_NE(text.find("\"alignment\": \"first\""), std::string::npos) << text;
+  EXPECT_NE(text.find("\"alignment\": \"se3\""), std::string::npos) << text;
+  const Vector3& t = expected.T_gt_est.translation();
+  ASSERT_GT(t.norm(), 1e-3);  // the fit moves the drifting SLAM trajectory
+  EXPECT_NE(text.find("\"translation_m\": [" + printed(t.x()) + ", " + printed(t.y()) + ", " +
+                      printed(t.z()) + "]"),
+            std::string::npos)
+      << text;
 }
 
 TEST(EvalCommand, BadInputGivesOneLineAndNoJson) {

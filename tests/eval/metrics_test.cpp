@@ -38,8 +38,8 @@ TEST(Metrics, ConstantOffsetGivesThatAte) {
   EXPECT_NEAR(m.are_deg.max, 0.0, 1e-6);
   EXPECT_NEAR(m.end_point_error_m, 0.5, 1e-12);
   // A world offset does not change relative motion (over segments that exist).
-  EXPECT_GT(m.rpe_all.segments, 0u);
-  EXPECT_NEAR(m.rpe_all.translation_percent, 0.0, 1e-9);
+  EXPECT_GT(m.rpe_100_800m.segments, 0u);
+  EXPECT_NEAR(m.rpe_100_800m.translation_percent, 0.0, 1e-9);
   // First-pose alignment removes it.
   MetricsParams first;
   first.alignment = Alignment::kFirstPose;

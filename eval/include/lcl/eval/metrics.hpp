@@ -56,7 +56,7 @@ struct Metrics {
   /// Relative error over 100 m segments only.
   RelativeErrorSummary rpe_100m;
   /// Relative error pooled over all segment lengths (100..800 m by default), as the devkit.
-  RelativeErrorSummary rpe_all;
+  RelativeErrorSummary rpe_100_800m;
   /// `||t_est - t_gt||` at the last pair, after alignment (m).
   double end_point_error_m = 0.0;
 };
