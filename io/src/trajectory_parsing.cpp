@@ -22,11 +22,15 @@ std::string trim(const std::string& s) {
   return s.substr(begin, end - begin + 1);
 }
 
+/// The shortest text that reads back as `value` (0.1, not 0.10000000000000001): a message
+/// must tell two timestamps apart without printing noise digits.
 std::string formatNumber(double value) {
-  std::ostringstream os;
-  os.precision(17);
-  os << value;
-  return os.str();
+  char text[32];
+  for (int digits = 6; digits <= 17; ++digits) {
+    std::snprintf(text, sizeof text, "%.*g", digits, value);
+    if (std::strtod(text, nullptr) == value) break;
+  }
+  return text;
 }
 
 }  // namespace

@@ -100,21 +100,27 @@ TEST(LoopClosures, ReadsEdgesAndPermutesInformation) {
   EXPECT_EQ(loops[0].information(3, 0), 0.5);
 }
 
-TEST(LoopClosures, RejectsBadLines) {
+TEST(LoopClosures, RejectsBadLinesNamingTheLineAndTheProblem) {
   const std::string info = " 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 1\n";
-  EXPECT_THROW(readLoopClosures(writeTempFile("l1.g2o", "EDGE_SE3:QUAT 1 2 0 0 0 0 0 0 1\n")),
-               ParseError);
-  EXPECT_THROW(readLoopClosures(writeTempFile("l2.g2o", "EDGE_SE3:QUAT 1 1 0 0 0 0 0 0 1" + info)),
-               ParseError);
-  EXPECT_THROW(readLoopClosures(writeTempFile("l3.g2o", "EDGE_SE3:QUAT -1 2 0 0 0 0 0 0 1" + info)),
-               ParseError);
-  EXPECT_THROW(readLoopClosures(writeTempFile("l4.g2o", "EDGE_SE2 1 2 0 0 0\n")), ParseError);
-  EXPECT_THROW(readLoopClosures(writeTempFile(
-                   "l5.g2o",
-                   "EDGE_SE3:QUAT 1 2 0 0 0 0 0 0 1 -1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 1\n")),
-               ParseError);
-  EXPECT_THROW(readLoopClosures(writeTempFile("l6.g2o", "EDGE_SE3:QUAT 1 2 0 0 0 0 0 0 2" + info)),
-               ParseError);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"EDGE_SE3:QUAT 1 2 0 0 0 0 0 0 1\n", "and 21 information entries, got 10 columns"},
+      {"EDGE_SE3:QUAT 1 1 0 0 0 0 0 0 1" + info, "loop closure from a frame to itself"},
+      {"EDGE_SE3:QUAT -1 2 0 0 0 0 0 0 1" + info, "frame index '-1' is not an integer >= 0"},
+      {"EDGE_SE2 1 2 0 0 0\n", "unexpected tag 'EDGE_SE2'"},
+      {"EDGE_SE3:QUAT 1 2 0 0 0 0 0 0 1 -1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 1\n",
+       "information matrix is not positive definite"},
+      {"EDGE_SE3:QUAT 1 2 0 0 0 0 0 0 2" + info, "quaternion norm 2 is not 1"}};
+  for (const auto& [line, problem] : cases) {
+    const std::string path = writeTempFile("bad_loops.g2o", "# a comment first\n" + line);
+    try {
+      readLoopClosures(path);
+      ADD_FAILURE() << "no error for " << line;
+    } catch (const ParseError& e) {
+      const std::string message = e.what();
+      EXPECT_EQ(message.rfind(path + ":2: ", 0), 0u) << message;
+      EXPECT_NE(message.find(problem), std::string::npos) << message;
+    }
+  }
   EXPECT_TRUE(readLoopClosures(writeTempFile("l7.g2o", "")).empty());
 }
 

@@ -215,11 +215,39 @@ TEST(TrajectoryFormats, RejectsKittiTimesOfWrongCountAndNonRotation) {
   const std::string path = tempPath("count.kitti");
   writeTrajectory(path, sampleTrajectory(3), TrajectoryFormat::kKitti);
   TrajectoryReadOptions options;
-  options.kitti_times_path = writeTempFile("count_times.txt", "0\n0.1\n");
-  EXPECT_THROW(readTrajectory(path, options), ParseError);
-  EXPECT_NE(parseErrorOf(writeTempFile("scaled.kitti", "2 0 0 0 0 2 0 0 0 0 2 0\n"))
-                .find("not a rotation"),
-            std::string::npos);
+  // Each times-file problem names the times file, its line, and what is wrong.
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"0\n0.1\n", "count_times.txt:2: 2 times for 3 poses in "},
+      {"0\nabc\n0.2\n", "count_times.txt:2: column 1 'abc' is not a number"},
+      {"0\n0.2\n0.1\n", "count_times.txt:3: timestamp 0.1 goes backwards (previous 0.2)"},
+      {"0\n0.1 7\n0.2\n", "count_times.txt:2: "}};
+  for (const auto& [times, expected] : cases) {
+    options.kitti_times_path = writeTempFile("count_times.txt", times);
+    const std::string message = parseErrorOf(path, options);
+    EXPECT_NE(message.find(expected), std::string::npos) << times << " -> " << message;
+  }
+  const std::string scaled = parseErrorOf(
+      writeTempFile("scaled.kitti", "1 0 0 0 0 1 0 0 0 0 1 0\n2 0 0 0 0 2 0 0 0 0 2 0\n"));
+  EXPECT_NE(scaled.find("scaled.kitti:2:"), std::string::npos) << scaled;
+  EXPECT_NE(scaled.find("not a rotation"), std::string::npos) << scaled;
+  const std::string short_row = parseErrorOf(
+      writeTempFile("short.kitti", "1 0 0 0 0 1 0 0 0 0 1 0\n1 0 0 0 0 1 0 0 0 0 1\n"), [] {
+        TrajectoryReadOptions kitti;
+        kitti.format = TrajectoryFormat::kKitti;
+        return kitti;
+      }());
+  EXPECT_NE(short_row.find("short.kitti:2: expected 12 numbers"), std::string::npos) << short_row;
+  const std::string helipr = parseErrorOf(writeTempFile("fraction.helipr",
+                                                        "1317357625557632000 0 0 0 0 0 0 1\n"
+                                                        "1317357625657632000.5 0 0 0 0 0 0 1\n"),
+                                          [] {
+                                            TrajectoryReadOptions options_helipr;
+                                            options_helipr.format = TrajectoryFormat::kHelipr;
+                                            return options_helipr;
+                                          }());
+  EXPECT_NE(helipr.find("fraction.helipr:2: time '1317357625657632000.5' is not integer"),
+            std::string::npos)
+      << helipr;
 }
 
 TEST(TrajectoryFormats, RejectsAReflectionNamingItsDeterminant) {
