@@ -41,8 +41,9 @@ ReplayResult replayIncrementally(const std::vector<FactorPtr>& factors, const Va
   };
   for (std::size_t r = 0; r < keys.size(); ++r) {
     const Key key = keys[r];
-    if (r > 0 && due[r].empty()) {
-      // Without a factor the smoother cannot place it: it goes in with the first factor on it.
+    if (due[r].empty()) {
+      // Without a factor the smoother cannot place it (also the first vertex, e.g. a landmark
+      // keyed before the poses that see it): it goes in with the first factor on it.
       pending.insert(key, initial.valueAt(key));
       run({}, Values());
       continue;

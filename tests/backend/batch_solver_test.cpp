@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "lcl/core/exceptions.hpp"
+#include "lcl/testing/factor_testing.hpp"
 #include "solver_kinds.hpp"
 #include "test_graphs.hpp"
 
@@ -25,6 +26,7 @@ std::vector<NamedProblem> smallProblems() {
   problems.push_back({"noisy_loop", noisyLoop(20, 0.02)});
   problems.push_back({"grid", grid(4, 3, 2, 0.02)});
   problems.push_back({"robust_loop_closure", loopWithOutlier()});
+  problems.push_back({"poses_and_landmarks", posesAndLandmarks()});
   return problems;
 }
 
@@ -35,6 +37,19 @@ OptimizationResult reference(SolverKind kind, const TestProblem& p) {
                                ? SolverKind::kGaussNewton
                                : SolverKind::kLevenbergMarquardt;
   return solve(other, p.graph, p.initial);
+}
+
+// The test graphs' landmark factor is itself right, so that agreement means a right optimum.
+TEST(LandmarkFactor, JacobiansMatchNumerical) {
+  std::mt19937 rng(8);
+  for (int trial = 0; trial < 50; ++trial) {
+    const LandmarkFactor factor(X(0), symbols::L(0), lcl::testing::randomVector<3>(rng, 20.0),
+                                NoiseModel::Isotropic(3, 0.1));
+    Values values;
+    values.insert(X(0), lcl::testing::randomPose(rng, 100.0, 3.1));
+    values.insert(symbols::L(0), Value(lcl::testing::randomVector<3>(rng, 100.0)));
+    EXPECT_FACTOR_JACOBIANS_NEAR(factor, values, 1e-6);
+  }
 }
 
 class BatchSolverTest : public ::testing::TestWithParam<SolverKind> {};
@@ -51,9 +66,9 @@ TEST_P(BatchSolverTest, ReachesTheSameOptimumOnSmallGraphs) {
     EXPECT_NEAR(result.summary.final_error, expected.summary.final_error,
                 1e-7 * expected.summary.final_error + 1e-10);
     for (Key key : p.initial.keys()) {
-      const SE3& T = result.values.at<SE3>(key);
-      const SE3& T_expected = expected.values.at<SE3>(key);
-      EXPECT_LT(T_expected.localCoordinates(T).norm(), 1e-5) << key;
+      EXPECT_LT(localCoordinates(expected.values.valueAt(key), result.values.valueAt(key)).norm(),
+                1e-5)
+          << key;
     }
   }
 }

@@ -8,6 +8,7 @@
 #include "lcl/backend/incremental_smoother.hpp"
 #include "lcl/backend/levenberg_marquardt.hpp"
 #include "lcl/backend/marginals.hpp"
+#include "test_graphs.hpp"
 
 namespace lcl::backend {
 namespace {
@@ -77,6 +78,28 @@ TEST_P(IncrementalOrdering, MarginalsMatchBatch) {
     const MatrixX actual = smoother.marginalCovariance(Key(i));
     EXPECT_LT((actual - expected).norm(), 1e-6 * expected.norm()) << "x" << i;
   }
+}
+
+// Landmarks (3-dimensional variables in the smoother's 6x6 block storage) beside poses: the
+// same optimum as batch and, at it, the same marginals for both kinds of variable.
+TEST_P(IncrementalOrdering, LandmarksBesidePosesMatchBatch) {
+  const test::TestProblem p = test::posesAndLandmarks();
+  IncrementalSmoother smoother(tightParams(GetParam()));
+  smoother.update(p.graph.factors(), p.initial);
+  converge(smoother);
+  const Values estimate = smoother.estimate();
+  const Values optimum = batchOptimum(p.graph, p.initial);
+  for (const Key key : p.initial.keys()) {
+    EXPECT_LT(localCoordinates(optimum.valueAt(key), estimate.valueAt(key)).norm(), 1e-6) << key;
+  }
+  const Marginals marginals(p.graph, estimate);
+  for (const Key key : {symbols::X(2), symbols::L(0), symbols::L(5)}) {
+    const MatrixX expected = marginals.marginalCovariance(key);
+    const MatrixX actual = smoother.marginalCovariance(key);
+    ASSERT_EQ(actual.rows(), expected.rows()) << key;
+    EXPECT_LT((actual - expected).norm(), 1e-6 * expected.norm()) << key;
+  }
+  EXPECT_EQ(smoother.marginalCovariance(symbols::L(0)).rows(), 3);
 }
 
 TEST_P(IncrementalOrdering, RemovedPriorEqualsBatchWithoutIt) {

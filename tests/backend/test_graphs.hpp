@@ -2,11 +2,13 @@
 // Small graphs shared by the backend tests: a tiny g2o reader (the io module owns the real
 // one) and synthetic pose graphs with known structure.
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <random>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "lcl/backend/factor_graph.hpp"
 #include "lcl/core/exceptions.hpp"
@@ -142,6 +144,59 @@ inline TestProblem grid(int nx, int ny, int nz, double noise, unsigned seed = 2)
                                          T.retract(randomTangent(rng, noise, noise)), noise_model);
         }
       }
+    }
+  }
+  return p;
+}
+
+/// A landmark `p_world` seen from a pose: `r = T_world_body^-1 p_world - p_body` (m). A factor
+/// on an SE3 and a Vector3, so that the solvers meet a 3-dimensional variable beside the poses.
+class LandmarkFactor final : public BinaryFactor<3, SE3, Vector3> {
+ public:
+  LandmarkFactor(Key pose, Key landmark, const Vector3& p_body, NoiseModel noise)
+      : BinaryFactor(pose, landmark, std::move(noise)), p_body_(p_body) {}
+  Residual evaluateError(const SE3& T_world_body, const Vector3& p_world, Jacobian1* J_r_T,
+                         Jacobian2* J_r_p) const override {
+    const Matrix3 R_body_world = T_world_body.rotation().matrix().transpose();
+    const Vector3 q_body = R_body_world * (p_world - T_world_body.translation());
+    // (T Exp(xi))^-1 p = Exp(-xi) q = q - omega x q - v to first order.
+    if (J_r_T) *J_r_T << SO3::hat(q_body), -Matrix3::Identity();
+    if (J_r_p) *J_r_p = R_body_world;
+    return q_body - p_body_;
+  }
+
+ private:
+  Vector3 p_body_;
+};
+
+/// Six poses on an arc (odometry, a prior on the first) and eight landmarks (Vector3), each
+/// seen from three poses; poses and landmarks start off their truth.
+inline TestProblem posesAndLandmarks(unsigned seed = 4) {
+  using symbols::L;
+  using symbols::X;
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  const auto noisy = [&](const Vector3& v, double sigma) {
+    return Vector3(v.x() + sigma * unit(rng), v.y() + sigma * unit(rng), v.z() + sigma * unit(rng));
+  };
+  TestProblem p;
+  std::vector<SE3> truth;
+  for (int k = 0; k < 6; ++k) {
+    truth.push_back(SE3(SO3::Exp(Vector3(0.0, 0.0, 0.3 * k)), Vector3(3.0 * k, 0.5 * k * k, 0.0)));
+    p.initial.insert(X(k), truth[k].retract(randomTangent(rng, 0.05, 0.3)));
+  }
+  p.graph.emplace<PriorFactor>(X(0), truth[0], NoiseModel::Isotropic(6, 1e-3));
+  const NoiseModel odometry = NoiseModel::Isotropic(6, 0.02);
+  for (int k = 0; k + 1 < 6; ++k) {
+    const SE3 T = truth[k].between(truth[k + 1]).retract(randomTangent(rng, 0.01, 0.01));
+    p.graph.emplace<BetweenFactor>(X(k), X(k + 1), T, odometry);
+  }
+  const NoiseModel pixel = NoiseModel::Diagonal(Vector3(0.05, 0.05, 0.1));
+  for (int j = 0; j < 8; ++j) {
+    const Vector3 p_world(2.0 * j - 1.0, 6.0 - j, 1.0 + 0.2 * j);
+    p.initial.insert(L(j), noisy(p_world, 0.5));
+    for (int k = std::min(j, 3); k < std::min(j, 3) + 3; ++k) {
+      p.graph.emplace<LandmarkFactor>(X(k), L(j), noisy(truth[k].inverse() * p_world, 0.03), pixel);
     }
   }
   return p;
