@@ -6,6 +6,7 @@ lcl_add_module(frontends
     src/fusion_params.cpp
     src/fusion_pipeline.cpp
     src/odometry_bias.cpp
+    src/scr_frames.cpp
     src/strategies/filters.cpp
     src/strategies/segment_filter.cpp
     src/strategies/selectors.cpp

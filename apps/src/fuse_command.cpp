@@ -22,6 +22,7 @@
 #include "lcl/eval/metrics.hpp"
 #include "lcl/eval/plot.hpp"
 #include "lcl/frontends/fusion_pipeline.hpp"
+#include "lcl/frontends/scr_frames.hpp"
 #include "lcl/frontends/strategies/strategy_config.hpp"
 #include "lcl/io/association.hpp"
 #include "lcl/io/loops.hpp"
@@ -85,28 +86,7 @@ FuseInputs readInputs(const FuseOptions& o) {
   }
   const std::vector<io::ScrObservation> scr = io::readScrPoses(o.scr);
   in.scr_trajectory = io::toTrajectory(scr);
-  in.scr_by_frame.resize(in.slam.size());
-  const io::AssociationParams association;
-  const auto pairs =
-      io::associateByTime(io::timesOf(in.slam), io::timesOf(in.scr_trajectory), association);
-  if (pairs.empty() && !scr.empty() && !in.slam.empty()) {
-    char range[160];
-    std::snprintf(range, sizeof range, "SCR times %.6f..%.6f s, SLAM times %.6f..%.6f s",
-                  scr.front().t, scr.back().t, in.slam.front().t, in.slam.back().t);
-    throw Error(o.scr + ": no SCR timestamp within " +
-                std::to_string(association.max_time_difference_s) + " s of a SLAM timestamp (" +
-                range + ")");
-  }
-  for (const auto& [frame, k] : pairs) {
-    ScrMeasurement m{scr[k].T_world_body, std::nullopt};
-    if (scr[k].fit) {
-      m.fit = ScrFit{{},
-                     std::max(scr[k].fit->inlier_ratio, 1e-3),
-                     scr[k].fit->inlier_rmse,
-                     static_cast<int>(scr[k].fit->num_points)};
-    }
-    in.scr_by_frame[frame] = m;
-  }
+  in.scr_by_frame = frontends::scrByFrame(in.slam, scr, {}, o.scr);
   if (!o.gt.empty()) in.gt = readGroundTruth(o, in.slam);
   if (!o.loops.empty()) {
     in.loops = io::readLoopClosures(o.loops);

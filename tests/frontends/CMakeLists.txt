@@ -7,4 +7,5 @@ lcl_add_test(lcl_frontends_tests
     fusion_pipeline_test.cpp
     odometry_bias_test.cpp
     strategy_config_test.cpp
+    scr_frames_test.cpp
   LIBS lcl::frontends)
