@@ -36,7 +36,7 @@ consumer: build
 	@cmake --install $(BUILD) --prefix $(BUILD)/install >/dev/null
 	@cmake -S tests/consumer -B $(BUILD)/consumer -G Ninja -DCMAKE_PREFIX_PATH=$(CURDIR)/$(BUILD)/install >/dev/null
 	@cmake --build $(BUILD)/consumer >/dev/null
-	@$(BUILD)/consumer/lcl_consumer
+	@$(BUILD)/consumer/lcl_consumer data/cases/demo
 
 test: format-check unit-tests consumer sanitize
 
