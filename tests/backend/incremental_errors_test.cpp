@@ -105,8 +105,12 @@ TEST_F(BadUpdate, UnconstrainedNewVariableIsIndeterminant) {
   // the factor added to x7 in the same call.
   Values values;
   values.insert(Key(200), SE3());
-  EXPECT_THROW(smoother_.update({std::make_shared<PriorFactor>(Key(7), SE3(), kOdo)}, values),
-               IndeterminantSystem);
+  try {
+    smoother_.update({std::make_shared<PriorFactor>(Key(7), SE3(), kOdo)}, values);
+    ADD_FAILURE() << "no exception";
+  } catch (const IndeterminantSystem& e) {
+    EXPECT_NE(std::string(e.what()).find(Key(200).toString()), std::string::npos) << e.what();
+  }
   expectUnchangedAndUsable();
 }
 

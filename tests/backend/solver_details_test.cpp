@@ -125,19 +125,30 @@ TEST(BatchSolvers, AnIterationBudgetIsReportedAsTheIterationsMade) {
   }
 }
 
+// The message names the parameter, as the headers promise.
+template <class Params>
+void expectRejectedNaming(const Params& params, const std::string& name) {
+  try {
+    params.validate();
+    ADD_FAILURE() << "no exception for " << name;
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+  }
+}
+
 TEST(BatchSolvers, ParamsValidate) {
   GaussNewtonParams gn;
   gn.max_iterations = 0;
-  EXPECT_THROW(gn.validate(), InvalidArgument);
+  expectRejectedNaming(gn, "max_iterations");
   LevenbergMarquardtParams lm;
   lm.lambda_factor = 1.0;
-  EXPECT_THROW(lm.validate(), InvalidArgument);
+  expectRejectedNaming(lm, "lambda_factor");
   lm = {};
   lm.lambda_initial = 1e20;
-  EXPECT_THROW(lm.validate(), InvalidArgument);
+  expectRejectedNaming(lm, "lambda_initial");
   CeresParams ceres;
   ceres.num_threads = 0;
-  EXPECT_THROW(ceres.validate(), InvalidArgument);
+  expectRejectedNaming(ceres, "num_threads");
   EXPECT_NO_THROW(GaussNewtonParams{}.validate());
   EXPECT_NO_THROW(LevenbergMarquardtParams{}.validate());
   EXPECT_NO_THROW(CeresParams{}.validate());

@@ -4,6 +4,8 @@
 #include <cmath>
 
 #include "lcl/core/exceptions.hpp"
+#include "lcl/eval/alignment.hpp"
+#include "lcl/eval/error_stats.hpp"
 #include "lcl/eval/metrics.hpp"
 
 namespace lcl::eval {
@@ -81,6 +83,31 @@ TEST(Metrics, StatisticsOfKnownSet) {
   EXPECT_DOUBLE_EQ(s.max, 10.0);
   EXPECT_DOUBLE_EQ(computeStats({3.0, 1.0, 2.0}).median, 2.0);
   EXPECT_EQ(computeStats({}).count, 0u);
+}
+
+TEST(Metrics, PercentileIsTheNearestRank) {
+  // Unsorted on purpose; ranks round(q (n - 1)) of 1..11.
+  const std::vector<double> values = {5, 1, 9, 3, 11, 7, 2, 8, 4, 10, 6};
+  EXPECT_DOUBLE_EQ(percentile(values, 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(percentile(values, 0.5), 6.0);
+  EXPECT_DOUBLE_EQ(percentile(values, 0.99), 11.0);  // round(9.9) = 10: the largest
+  EXPECT_DOUBLE_EQ(percentile(values, 0.94), 10.0);  // round(9.4) = 9
+  EXPECT_DOUBLE_EQ(percentile(values, 1.0), 11.0);
+  EXPECT_DOUBLE_EQ(percentile({}, 0.5), 0.0);
+  EXPECT_THROW(percentile(values, -0.01), InvalidArgument);
+  EXPECT_THROW(percentile(values, 1.5), InvalidArgument);
+  EXPECT_THROW(percentile(values, NAN), InvalidArgument);
+}
+
+TEST(Metrics, PairedInputsOfDifferentLengthsAreRejected) {
+  const std::vector<SE3> two(2), three(3);
+  EXPECT_THROW(translationErrors(two, three), InvalidArgument);
+  EXPECT_THROW(rotationErrorsDeg(three, two), InvalidArgument);
+  for (const Alignment alignment : {Alignment::kNone, Alignment::kFirstPose, Alignment::kSe3}) {
+    EXPECT_THROW(alignmentTransform(two, three, alignment), InvalidArgument);
+    EXPECT_THROW(alignmentTransform({}, {}, alignment), InvalidArgument);
+  }
+  EXPECT_THROW(alignmentTransform(two, two, Alignment::kSe3), InvalidArgument);  // < 3 pairs
 }
 
 // Straight line at 1 m per frame; the estimate travels (1 + s) m per frame (scale drift s).

@@ -136,6 +136,17 @@ TEST(StrategyConfig, EveryRangeErrorOfTheShippedFileNamesItsKeyAndLine) {
   EXPECT_GT(rejected, 40);  // the file's numeric keys mostly have a range
 }
 
+TEST(StrategyConfig, RejectsASectionOrAFileThatIsNotAMapping) {
+  EXPECT_NE(
+      errorOf("strategy: dense\ngate: 5\n").find("test.yaml:2: section 'gate' must be a mapping"),
+      std::string::npos);
+  EXPECT_NE(errorOf("- a\n- b\n").find("test.yaml:1: the configuration must be a YAML mapping"),
+            std::string::npos);
+  EXPECT_NE(
+      errorOf("just a string\n").find("test.yaml:1: the configuration must be a YAML mapping"),
+      std::string::npos);
+}
+
 TEST(StrategyConfig, RejectsAComplexKeyWithItsLine) {
   const std::string error = errorOf("gate:\n  ? [a, b]\n  : 1\n");
   EXPECT_NE(error.find("test.yaml:2: a key must be a plain name"), std::string::npos) << error;
@@ -157,7 +168,7 @@ TEST(StrategyConfig, RejectsAKeyGivenTwice) {
 
 TEST(StrategyConfig, RejectsMalformedYamlWithItsLine) {
   const std::string error = errorOf("strategy: dense\nturning: [1, 2\n");
-  EXPECT_NE(error.find("test.yaml:"), std::string::npos) << error;
+  EXPECT_NE(error.find("test.yaml:3:"), std::string::npos) << error;
   try {
     loadFusionConfig("/nonexistent/config.yaml");
     FAIL() << "no exception";

@@ -139,6 +139,49 @@ TEST(SglocPredictions, AppliesTheBodyExtrinsic) {
   EXPECT_TRUE((obs[0].T_world_body * fx.files.T_body_scrBody).isApprox(fx.T_world_body[0], 1e-9));
 }
 
+std::string sglocErrorOf(const SglocFiles& files) {
+  try {
+    readSglocPredictions(files);
+  } catch (const ParseError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no ParseError";
+  return "";
+}
+
+// Each malformed file is named with its line and the problem.
+TEST(SglocPredictions, ABadRowNamesItsFileLineAndProblem) {
+  SglocFixture fx = writeSglocFiles("bad_t");
+  fx.files.pred_t_path = writeTempFile("bad_t_pred_t.txt", "1 2 3\n1 2\n");
+  std::string message = sglocErrorOf(fx.files);
+  EXPECT_NE(message.find(fx.files.pred_t_path + ":2: expected 'x y z', got 2 columns"),
+            std::string::npos)
+      << message;
+
+  fx = writeSglocFiles("nan_q");
+  fx.files.pred_q_path = writeTempFile("nan_q_pred_q.txt", "1 0 0 0\nnan 0 0 0\n");
+  message = sglocErrorOf(fx.files);
+  EXPECT_NE(message.find(fx.files.pred_q_path + ":2:"), std::string::npos) << message;
+
+  fx = writeSglocFiles("norm_q");
+  fx.files.pred_q_path = writeTempFile("norm_q_pred_q.txt", "1 0 0 0\n0.5 0 0 0\n");
+  message = sglocErrorOf(fx.files);
+  EXPECT_NE(message.find(fx.files.pred_q_path + ":2:"), std::string::npos) << message;
+  EXPECT_NE(message.find("quaternion"), std::string::npos) << message;
+
+  fx = writeSglocFiles("bad_stats");
+  fx.files.pose_stats_path = writeTempFile("bad_stats.txt", "-104.2 abc 8.2\n");
+  message = sglocErrorOf(fx.files);
+  EXPECT_NE(message.find(fx.files.pose_stats_path + ":1:"), std::string::npos) << message;
+  EXPECT_NE(message.find("abc"), std::string::npos) << message;
+
+  fx = writeSglocFiles("count_t");
+  fx.files.frame_times.push_back(1326030976.5);
+  message = sglocErrorOf(fx.files);
+  EXPECT_NE(message.find(fx.files.pred_t_path), std::string::npos) << message;
+  EXPECT_NE(message.find("3"), std::string::npos) << message;
+}
+
 TEST(SglocPredictions, RejectsMismatchedRowCounts) {
   SglocFixture fx = writeSglocFiles("count");
   fx.files.frame_times.push_back(1326030976.0);
