@@ -11,6 +11,16 @@ void FactorGraph::add(FactorPtr factor) {
   factors_.push_back(std::move(factor));
 }
 
+void FactorGraph::add(const std::vector<FactorPtr>& factors) {
+  for (std::size_t k = 0; k < factors.size(); ++k) {
+    if (!factors[k]) {
+      throw InvalidArgument("FactorGraph::add: factor " + std::to_string(k) + " of " +
+                            std::to_string(factors.size()) + " is null");
+    }
+  }
+  factors_.insert(factors_.end(), factors.begin(), factors.end());
+}
+
 double FactorGraph::error(const Values& values) const {
   double total = 0.0;
   for (const FactorPtr& factor : factors_) total += factor->error(values);

@@ -171,6 +171,12 @@ TEST(FactorGraph, KeysAndErrorAndNullFactor) {
   FactorGraph graph;
   EXPECT_THROW(graph.add(nullptr), InvalidArgument);
   EXPECT_TRUE(graph.empty());
+  // Many at once, in order; one null among them adds none.
+  EXPECT_THROW(graph.add(std::vector<FactorPtr>{p.graph[0], nullptr}), InvalidArgument);
+  EXPECT_TRUE(graph.empty());
+  graph.add(p.graph.factors());
+  EXPECT_EQ(graph.size(), p.graph.size());
+  EXPECT_EQ(graph[3], p.graph[3]);
 }
 
 TEST(LevenbergMarquardt, Sphere2500ReachesGtsamOptimum) {

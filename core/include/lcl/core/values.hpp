@@ -64,6 +64,7 @@ class Values {
   /// Sum of the tangent dimensions of all values.
   std::size_t dim() const;
 
+  /// (key, value) pairs in no particular order (a hash map); iterate keys() for key order.
   auto begin() const { return values_.begin(); }
   auto end() const { return values_.end(); }
 
