@@ -256,7 +256,7 @@ void IncrementalSmoother::State::backSubstitute(const std::vector<int>& start, b
     const Vector6 delta_j = nj.L_diag_inv.transpose() * r;
     const double change = maxAbs(delta_j - delta[j], 6);
     delta[j] = delta_j;
-    if (!nj.relinearize_candidate && maxAbs(delta_j, nj.dim) > params.relinearize_threshold) {
+    if (!nj.relinearize_candidate && exceedsRelinearizeThreshold(delta_j, nj)) {
       nj.relinearize_candidate = true;
       candidates.push_back(j);
     }

@@ -72,6 +72,7 @@ bool IncrementalSmoother::State::reorder(const std::vector<RelinearizationMove>&
     node.key = old.key;
     node.serial = old.serial;
     node.dim = old.dim;
+    node.relinearize_threshold = old.relinearize_threshold;
     node.theta = old.theta;
     node.factors = old.factors;
     for (int e = node.dim; e < 6; ++e) node.H_diag(e, e) = 1.0;

@@ -26,6 +26,21 @@ void IncrementalSmootherParams::validate() const {
     throw InvalidArgument("IncrementalSmootherParams.relinearize_threshold must be > 0, got " +
                           std::to_string(relinearize_threshold));
   }
+  for (const auto& [symbol, thresholds] : relinearize_thresholds) {
+    if (thresholds.size() < 1 || thresholds.size() > 6 || !thresholds.allFinite() ||
+        !(thresholds.minCoeff() > 0)) {
+      throw InvalidArgument(std::string("IncrementalSmootherParams.relinearize_thresholds['") +
+                            symbol + "'] must have 1 to 6 finite entries > 0, got [" +
+                            [&] {
+                              std::string text;
+                              for (Eigen::Index e = 0; e < thresholds.size(); ++e) {
+                                text += (e ? " " : "") + numberForMessage(thresholds[e]);
+                              }
+                              return text;
+                            }() +
+                            "]");
+    }
+  }
   if (relinearize_skip < 1) {
     throw InvalidArgument("IncrementalSmootherParams.relinearize_skip must be >= 1, got " +
                           std::to_string(relinearize_skip));
@@ -70,6 +85,14 @@ void validateUpdate(const IncrementalSmoother::State& s, const std::vector<Facto
     if (tangentDim(value) > 6) {
       throw InvalidArgument("IncrementalSmoother::update: variable " + key.toString() +
                             " has more than 6 tangent entries");
+    }
+    const auto thresholds = s.params.relinearize_thresholds.find(key.symbol());
+    if (thresholds != s.params.relinearize_thresholds.end() &&
+        thresholds->second.size() != tangentDim(value)) {
+      throw InvalidArgument("IncrementalSmoother::update: variable " + key.toString() + " has " +
+                            std::to_string(tangentDim(value)) +
+                            " tangent entries, its relinearize_thresholds have " +
+                            std::to_string(thresholds->second.size()));
     }
   }
   std::unordered_set<FactorId> removing;
@@ -182,6 +205,11 @@ void addVariables(IncrementalSmoother::State& s, const Values& new_values) {
     node.theta = new_values.valueAt(key);
     node.dim = tangentDim(node.theta);
     for (int e = node.dim; e < 6; ++e) node.H_diag(e, e) = 1.0;  // padding, decoupled
+    const auto thresholds = s.params.relinearize_thresholds.find(key.symbol());
+    node.relinearize_threshold.setConstant(s.params.relinearize_threshold);
+    if (thresholds != s.params.relinearize_thresholds.end()) {
+      node.relinearize_threshold.head(node.dim) = thresholds->second;
+    }
     s.position.emplace(key, static_cast<int>(s.nodes.size()));
     s.theta.insert(key, node.theta);
     s.nodes.push_back(std::move(node));
@@ -215,7 +243,7 @@ std::vector<RelinearizationMove> takeRelinearizationMoves(IncrementalSmoother::S
   std::vector<RelinearizationMove> moves;
   for (int p : s.candidates) {
     s.mutableNode(p).relinearize_candidate = false;
-    if (maxAbs(s.delta[p], s.nodes[p].dim) > s.params.relinearize_threshold) {
+    if (exceedsRelinearizeThreshold(s.delta[p], s.nodes[p])) {
       moves.push_back({p, s.delta[p]});
     }
   }

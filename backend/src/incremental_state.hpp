@@ -39,7 +39,17 @@ struct VarNode {
   std::vector<int> row_struct;    // positions k < j with L(j, k) structurally nonzero
   std::vector<FactorId> factors;  // active factors on this variable
   bool relinearize_candidate = false;
+  /// Per tangent entry (the params' scalar, or its symbol's vector).
+  Vector6 relinearize_threshold = Vector6::Constant(0.1);
 };
+
+/// Whether `delta` of `node` moves an entry past its relinearization threshold.
+inline bool exceedsRelinearizeThreshold(const Vector6& delta, const VarNode& node) {
+  for (int e = 0; e < node.dim; ++e) {
+    if (std::abs(delta[e]) > node.relinearize_threshold[e]) return true;
+  }
+  return false;
+}
 
 /// A linearization point to move: theta at `position` becomes theta ⊕ delta.
 struct RelinearizationMove {

@@ -197,6 +197,45 @@ TEST(IncrementalSmoother, VariablesRelinearizedCountsEachVariableOnce) {
   EXPECT_LE(closing.variables_relinearized, smoother.numVariables());
 }
 
+// Thresholds per key symbol: a symbol given a huge threshold never moves its linearization
+// point, one given a tiny one moves at every step, whatever the scalar threshold says.
+TEST(IncrementalSmoother, RelinearizationThresholdsPerKeySymbol) {
+  const test::TestProblem p = test::posesAndLandmarks();
+  IncrementalSmootherParams params;
+  params.relinearize_threshold = 1e9;
+  params.relinearize_thresholds['l'] = Vector3::Constant(1e-9);
+  IncrementalSmoother only_landmarks(params);
+  only_landmarks.update(p.graph.factors(), p.initial);
+  std::size_t moved = 0;
+  for (int k = 0; k < 5; ++k) {
+    const UpdateResult result = only_landmarks.update();
+    EXPECT_LE(result.variables_relinearized, 8u);  // the eight landmarks at most
+    moved += result.variables_relinearized;
+  }
+  EXPECT_GT(moved, 0u);
+
+  params.relinearize_threshold = 1e-9;
+  params.relinearize_thresholds['l'] = Vector3::Constant(1e9);
+  params.relinearize_thresholds['x'] = Vector6::Constant(1e9);
+  IncrementalSmoother none(params);
+  none.update(p.graph.factors(), p.initial);
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(none.update().variables_relinearized, 0u);
+
+  // A vector of the wrong size for a variable of its symbol: rejected, nothing added.
+  params.relinearize_thresholds['l'] = Vector6::Constant(0.1);
+  IncrementalSmoother mismatched(params);
+  try {
+    mismatched.update(p.graph.factors(), p.initial);
+    FAIL() << "expected InvalidArgument";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(
+        std::string(e.what()).find("has 3 tangent entries, its relinearize_thresholds have 6"),
+        std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(mismatched.numVariables(), 0u);
+}
+
 TEST(IncrementalSmoother, MarginalOfChainMatchesClosedForm) {
   // Prior sigma 0.1 on x0, exact odometry with sigma 0.2 at identity: Sigma1 = Sigma0 + Sigma01.
   IncrementalSmoother smoother;
@@ -257,6 +296,18 @@ TEST(IncrementalSmootherParams, ValidateNamesTheField) {
   params = {};
   params.wildfire_threshold = -1;
   EXPECT_THROW(IncrementalSmoother{params}, InvalidArgument);
+  for (const VectorX& bad :
+       {VectorX(), VectorX(Vector3(0.1, 0.0, 0.1)), VectorX(VectorX::Constant(7, 0.1))}) {
+    params = {};
+    params.relinearize_thresholds['x'] = bad;
+    try {
+      params.validate();
+      ADD_FAILURE() << "expected InvalidArgument for " << bad.transpose();
+    } catch (const InvalidArgument& e) {
+      EXPECT_NE(std::string(e.what()).find("relinearize_thresholds['x']"), std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 }  // namespace

@@ -26,6 +26,7 @@
 /// The class is not thread-safe; const methods may be called concurrently with each other.
 
 #include <cstddef>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -41,6 +42,11 @@ struct IncrementalSmootherParams {
   /// A variable whose delta has an entry (rad for rotations, m for translations) larger than
   /// this is relinearized. Must be > 0.
   double relinearize_threshold = 0.1;
+  /// Per-entry thresholds for the variables of one key symbol, in their tangent order, in place
+  /// of `relinearize_threshold` (GTSAM's per-type thresholds): e.g. {'x', [0.05 0.05 0.05 0.2
+  /// 0.2 0.2]} for SE3 poses, rad then m. Entries > 0; a vector must have the tangent dimension
+  /// of every variable of its symbol (checked when one is added).
+  std::map<char, VectorX> relinearize_thresholds;
   /// Check for relinearization every k-th update (k >= 1).
   int relinearize_skip = 1;
   /// Partial back-substitution stops below variables whose delta changed by at most this
