@@ -37,23 +37,32 @@ namespace testing {
 
 /// Central-difference Jacobians of `factor.unwhitenedError` at `values`, one block per key in
 /// key order (`dim() x tangentDim(key)`), each key perturbed by `retract(value, ±h e_i)`.
+/// Central differences of the vector `f(values)` with respect to `key`, perturbed by
+/// `retract(value, ±h e_i)`: one column per tangent entry.
+template <class F>
+MatrixX centralDifferences(const Values& values, Key key, double h, F&& f) {
+  const Value& x = values.valueAt(key);
+  const int n = tangentDim(x);
+  Values perturbed = values;
+  MatrixX J;
+  for (int i = 0; i < n; ++i) {
+    const VectorX d = h * VectorX::Unit(n, i);
+    perturbed.update(key, retract(x, d));
+    const VectorX plus = f(perturbed);
+    perturbed.update(key, retract(x, -d));
+    const VectorX minus = f(perturbed);
+    if (i == 0) J.resize(plus.size(), n);
+    J.col(i) = (plus - minus) / (2.0 * h);
+  }
+  return J;
+}
+
 inline std::vector<MatrixX> numericalJacobians(const NoiseModelFactor& factor, const Values& values,
                                                double h = 1e-6) {
   std::vector<MatrixX> jacobians;
   for (const Key key : factor.keys()) {
-    const Value& x = values.valueAt(key);
-    const int n = tangentDim(x);
-    MatrixX J(factor.dim(), n);
-    Values perturbed = values;
-    for (int i = 0; i < n; ++i) {
-      const VectorX d = h * VectorX::Unit(n, i);
-      perturbed.update(key, retract(x, d));
-      const VectorX r_plus = factor.unwhitenedError(perturbed);
-      perturbed.update(key, retract(x, -d));
-      const VectorX r_minus = factor.unwhitenedError(perturbed);
-      J.col(i) = (r_plus - r_minus) / (2.0 * h);
-    }
-    jacobians.push_back(std::move(J));
+    jacobians.push_back(centralDifferences(
+        values, key, h, [&factor](const Values& v) { return factor.unwhitenedError(v); }));
   }
   return jacobians;
 }
@@ -108,18 +117,10 @@ inline ::testing::AssertionResult factorLinearizationNear(const NoiseModelFactor
     result = matricesNear(linearized.jacobians[k], s * R * numeric[k], tol,
                           "whitened Jacobian w.r.t. " + key.toString());
     if (!result) return result;
-    const Value& x = values.valueAt(key);
-    const int n = tangentDim(x);
-    VectorX gradient(n);
-    Values perturbed = values;
-    for (int i = 0; i < n; ++i) {
-      const VectorX d = h * VectorX::Unit(n, i);
-      perturbed.update(key, retract(x, d));
-      const double e_plus = factor.error(perturbed);
-      perturbed.update(key, retract(x, -d));
-      const double e_minus = factor.error(perturbed);
-      gradient(i) = (e_plus - e_minus) / (2.0 * h);
-    }
+    const VectorX gradient = centralDifferences(values, key, h, [&factor](const Values& v) {
+                               return VectorX::Constant(1, factor.error(v));
+                             }).transpose();
+    const int n = static_cast<int>(gradient.size());
     // The rounding error of a central difference of the loss grows with the loss itself.
     const VectorX linearized_gradient = linearized.jacobians[k].transpose() * linearized.residual;
     const double rounding = 1e-14 * std::abs(factor.error(values)) / h;
