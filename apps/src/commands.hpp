@@ -5,7 +5,29 @@
 
 #include <CLI/CLI.hpp>
 
+#include <string>
+
 namespace lcl::apps {
+
+/// An integer option that must be >= 1, with a short message ("must be an integer >= 1, got
+/// '-3'"; CLI11's PositiveNumber prints its whole double range and allows 0).
+inline CLI::Validator positiveInteger() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::size_t used = 0;
+        long value = 0;
+        try {
+          value = std::stol(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used == 0 || used != text.size() || value < 1) {
+          return "must be an integer >= 1, got '" + text + "'";
+        }
+        return "";
+      },
+      "INT>=1");
+}
 
 void addOptimizeCommand(CLI::App& app);
 void addFuseCommand(CLI::App& app);

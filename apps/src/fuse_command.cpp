@@ -273,7 +273,7 @@ void addFuseCommand(CLI::App& app) {
   cmd->add_option("--strategy", options->strategy, "dense|interval|turning|uncertainty|none")
       ->check(CLI::IsMember({"dense", "interval", "turning", "uncertainty", "none"}));
   cmd->add_option("--interval", options->interval, "N of the interval strategy")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveInteger());
   cmd->add_option("--anchor", options->anchor, "world frame: estimate (default) | gt-first")
       ->check(CLI::IsMember({"estimate", "gt-first"}));
   cmd->add_flag(

@@ -279,13 +279,13 @@ void addOptimizeCommand(CLI::App& app) {
   CLI::Option* max_iterations = command
                                     ->add_option("--max-iterations", options->max_iterations,
                                                  "iteration budget (default: the solver's)")
-                                    ->check(CLI::PositiveNumber);
+                                    ->check(positiveInteger());
   CLI::Option* relinearize_skip =
       command
           ->add_option("--relinearize-skip", options->relinearize_skip,
                        "--incremental: check relinearization every k-th update (iSAM2's "
                        "relinearizeSkip)")
-          ->check(CLI::PositiveNumber)
+          ->check(positiveInteger())
           ->capture_default_str();
   relinearize_skip->needs(incremental);
   incremental->excludes(solver)->excludes(max_iterations);

@@ -28,7 +28,7 @@
 namespace lcl::apps {
 namespace {
 
-constexpr double kDeg = 180.0 / M_PI;
+constexpr double kDeg = 180.0 / kPi;
 /// Mixed into --seed for the drift generator, so SLAM and SCR noise are independent.
 constexpr std::uint64_t kDriftSeedSalt = 0x9E3779B97F4A7C15ULL;
 

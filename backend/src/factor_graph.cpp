@@ -1,6 +1,7 @@
 #include "lcl/backend/factor_graph.hpp"
 
 #include <algorithm>
+#include <iterator>
 
 #include "lcl/core/exceptions.hpp"
 
@@ -11,14 +12,15 @@ void FactorGraph::add(FactorPtr factor) {
   factors_.push_back(std::move(factor));
 }
 
-void FactorGraph::add(const std::vector<FactorPtr>& factors) {
+void FactorGraph::addAll(std::vector<FactorPtr> factors) {  // by value: may be factors_ itself
   for (std::size_t k = 0; k < factors.size(); ++k) {
     if (!factors[k]) {
       throw InvalidArgument("FactorGraph::add: factor " + std::to_string(k) + " of " +
                             std::to_string(factors.size()) + " is null");
     }
   }
-  factors_.insert(factors_.end(), factors.begin(), factors.end());
+  factors_.insert(factors_.end(), std::make_move_iterator(factors.begin()),
+                  std::make_move_iterator(factors.end()));
 }
 
 double FactorGraph::error(const Values& values) const {

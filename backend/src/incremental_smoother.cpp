@@ -24,7 +24,7 @@ std::string factorName(std::size_t index, const Factor& factor) {
 void IncrementalSmootherParams::validate() const {
   if (!(relinearize_threshold > 0)) {
     throw InvalidArgument("IncrementalSmootherParams.relinearize_threshold must be > 0, got " +
-                          std::to_string(relinearize_threshold));
+                          numberForMessage(relinearize_threshold));
   }
   for (const auto& [symbol, thresholds] : relinearize_thresholds) {
     if (thresholds.size() < 1 || thresholds.size() > 6 || !thresholds.allFinite() ||
@@ -47,7 +47,7 @@ void IncrementalSmootherParams::validate() const {
   }
   if (!(wildfire_threshold >= 0)) {
     throw InvalidArgument("IncrementalSmootherParams.wildfire_threshold must be >= 0, got " +
-                          std::to_string(wildfire_threshold));
+                          numberForMessage(wildfire_threshold));
   }
   if (recent_variables_last < 1) {
     throw InvalidArgument("IncrementalSmootherParams.recent_variables_last must be >= 1, got " +
@@ -55,7 +55,7 @@ void IncrementalSmootherParams::validate() const {
   }
   if (!(fill_growth_for_reorder > 1)) {
     throw InvalidArgument("IncrementalSmootherParams.fill_growth_for_reorder must be > 1, got " +
-                          std::to_string(fill_growth_for_reorder));
+                          numberForMessage(fill_growth_for_reorder));
   }
 }
 

@@ -65,7 +65,7 @@ NoiseModel NoiseModel::FromSqrtInformation(const MatrixX& sqrt_information) {
   const VectorX sigma = Eigen::JacobiSVD<MatrixX>(sqrt_information).singularValues();
   if (!(sigma.minCoeff() > 1e-13 * sigma.maxCoeff())) {
     throw NumericalError("NoiseModel: square-root information is singular (condition number " +
-                         std::to_string(sigma.maxCoeff() / sigma.minCoeff()) + ")");
+                         numberForMessage(sigma.maxCoeff() / sigma.minCoeff()) + ")");
   }
   return NoiseModel(sqrt_information);
 }

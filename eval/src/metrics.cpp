@@ -29,7 +29,7 @@ PairedPoses pair(const io::Trajectory& estimate, const io::Trajectory& ground_tr
   }
   if (pairs.empty()) {
     throw InvalidArgument("no estimated pose is within " +
-                          std::to_string(params.time_association.max_time_difference_s) +
+                          numberForMessage(params.time_association.max_time_difference_s) +
                           " s of a ground-truth pose (check the time bases, or pair by index)");
   }
   for (const auto& [i, j] : pairs) {

@@ -44,11 +44,11 @@ void AnchorParams::validate() const {
   }
   if (!positive(translation_tol_m)) {
     throw InvalidArgument("anchor translation_tol_m must be > 0, got " +
-                          std::to_string(translation_tol_m));
+                          numberForMessage(translation_tol_m));
   }
   if (!positive(rotation_tol_rad)) {
     throw InvalidArgument("anchor rotation_tol_rad must be > 0, got " +
-                          std::to_string(rotation_tol_rad));
+                          numberForMessage(rotation_tol_rad));
   }
   if (min_inliers < 1 || min_inliers > num_samples) {
     throw InvalidArgument("anchor min_inliers must be in [1, num_samples = " +

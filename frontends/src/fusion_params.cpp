@@ -51,7 +51,8 @@ void RetractionParams::validate() const {
                           std::to_string(recheck_after_frames));
   }
   if (!(quantile > 0.0 && quantile < 1.0)) {
-    throw InvalidArgument("retraction quantile must be in (0, 1), got " + std::to_string(quantile));
+    throw InvalidArgument("retraction quantile must be in (0, 1), got " +
+                          numberForMessage(quantile));
   }
 }
 

@@ -15,10 +15,10 @@ void OdometryBiasParams::validate() const {
   }
   if (!(min_prior_fraction > 0.0 && min_prior_fraction <= 1.0)) {
     throw InvalidArgument("bias_min_prior_fraction must be in (0, 1], got " +
-                          std::to_string(min_prior_fraction));
+                          numberForMessage(min_prior_fraction));
   }
   if (!(smoothing > 0.0 && smoothing <= 1.0)) {
-    throw InvalidArgument("bias_smoothing must be in (0, 1], got " + std::to_string(smoothing));
+    throw InvalidArgument("bias_smoothing must be in (0, 1], got " + numberForMessage(smoothing));
   }
 }
 

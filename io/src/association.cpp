@@ -36,7 +36,7 @@ std::size_t nearestIndex(const std::vector<double>& times, double t) {
 void AssociationParams::validate() const {
   if (!(max_time_difference_s >= 0.0) || !std::isfinite(max_time_difference_s)) {
     throw InvalidArgument("AssociationParams::max_time_difference_s must be finite and >= 0, got " +
-                          std::to_string(max_time_difference_s));
+                          numberForMessage(max_time_difference_s));
   }
 }
 

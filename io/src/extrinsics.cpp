@@ -26,7 +26,6 @@ SE3 worldFromOdomByFirstPose(const SE3& T_world_first, const Trajectory& odom_tr
 
 SE3 ncltBodyFromPinSlamBody() {
   // p_pin = (x, -y, -z + 0.957) of p_nclt = (x, y, z), so p_nclt = Rx(pi) p_pin + (0, 0, 0.957).
-  constexpr double kPi = 3.14159265358979323846;
   const SO3 Rx_pi = SO3::Exp(Vector3(kPi, 0.0, 0.0));
   return SE3(Rx_pi, Vector3(0.0, 0.0, 0.957));
 }

@@ -44,7 +44,7 @@ bool repairInformation(Matrix6& information, double relative_floor) {
   const double lambda_max = lambda[5];
   if (!(lambda_max > 0.0)) {
     throw NumericalError("information has no positive eigenvalue (largest " +
-                         std::to_string(lambda_max) + "), cannot repair");
+                         numberForMessage(lambda_max) + "), cannot repair");
   }
   const double floor = relative_floor * lambda_max;
   if (lambda[0] >= floor) return false;

@@ -142,11 +142,11 @@ TrajectoryFormat parseTrajectoryFormat(const std::string& name) {
 void TrajectoryReadOptions::validate() const {
   if (!(kitti_frame_period_s > 0.0)) {
     throw InvalidArgument("TrajectoryReadOptions::kitti_frame_period_s must be > 0, got " +
-                          std::to_string(kitti_frame_period_s));
+                          numberForMessage(kitti_frame_period_s));
   }
   if (!(quaternion_tolerance >= 0.0 && quaternion_tolerance < 1.0)) {
     throw InvalidArgument("TrajectoryReadOptions::quaternion_tolerance must be in [0, 1), got " +
-                          std::to_string(quaternion_tolerance));
+                          numberForMessage(quaternion_tolerance));
   }
 }
 

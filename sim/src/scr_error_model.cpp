@@ -49,12 +49,12 @@ SE3 wrongPlace(const ErrorAxes& axes, const Vector3& pivot, const Vector3& shift
 
 SE3 drawWrongPlace(const ScrErrorParams& p, const ErrorAxes& axes, const Vector3& pivot, Rng& rng) {
   const double offset = rng.logUniform(p.burst_offset_min_m, p.burst_offset_max_m);
-  const double direction = rng.uniform(0.0, 2.0 * M_PI);
+  const double direction = rng.uniform(0.0, 2.0 * kPi);
   const Vector3 shift =
       offset * (std::cos(direction) * axes.h1_world + std::sin(direction) * axes.h2_world);
   double psi = rng.logUniform(p.burst_yaw_min_rad, p.burst_yaw_max_rad);
   if (rng.bernoulli(0.5)) psi = -psi;
-  if (rng.bernoulli(p.burst_flip_probability)) psi += M_PI;
+  if (rng.bernoulli(p.burst_flip_probability)) psi += kPi;
   return wrongPlace(axes, pivot, shift, psi);
 }
 
@@ -99,7 +99,7 @@ void ScrErrorParams::validate() const {
   requireOrdered(kWhere, "burst_offset_min_m", burst_offset_min_m, "burst_offset_max_m",
                  burst_offset_max_m);
   requirePositive(kWhere, "burst_yaw_min_rad", burst_yaw_min_rad);
-  requireInRange(kWhere, "burst_yaw_max_rad", burst_yaw_max_rad, burst_yaw_min_rad, M_PI);
+  requireInRange(kWhere, "burst_yaw_max_rad", burst_yaw_max_rad, burst_yaw_min_rad, kPi);
   requireInRange(kWhere, "burst_flip_probability", burst_flip_probability, 0.0, 1.0);
   fit.validate();
   requireUnitVector(kWhere, "yaw_axis_body", yaw_axis_body);

@@ -68,6 +68,7 @@ TEST(EvalCommand, BadInputGivesOneLineAndNoJson) {
       runLcl(dir, {"eval", "--est", kDemo + "slam.tum", "--gt", kDemo + "gt.tum", "--align", "x"});
   EXPECT_EQ(usage.exit_code, 2);
   EXPECT_EQ(usage.err.rfind("lcl: error: ", 0), 0u) << usage.err;
+  EXPECT_EQ(usage.err.find('\n'), usage.err.size() - 1) << usage.err;
   EXPECT_NE(usage.err.find("--align"), std::string::npos) << usage.err;
 }
 

@@ -198,21 +198,26 @@ TEST(IncrementalSmoother, VariablesRelinearizedCountsEachVariableOnce) {
 }
 
 // Thresholds per key symbol: a symbol given a huge threshold never moves its linearization
-// point, one given a tiny one moves at every step, whatever the scalar threshold says.
+// point, one given a tiny one moves, whatever the scalar threshold says.
 TEST(IncrementalSmoother, RelinearizationThresholdsPerKeySymbol) {
-  const test::TestProblem p = test::posesAndLandmarks();
+  const test::TestProblem p = test::posesAndLandmarks();  // 6 poses 'x', 8 landmarks 'l'
+  const auto first_step_moves = [&p](const IncrementalSmootherParams& params) {
+    IncrementalSmoother smoother(params);
+    smoother.update(p.graph.factors(), p.initial);
+    return smoother.update().variables_relinearized;
+  };
   IncrementalSmootherParams params;
+  params.relinearize_threshold = 1e-9;
+  EXPECT_EQ(first_step_moves(params), 14u);  // every variable starts off its optimum
+  params.relinearize_thresholds['x'] = Vector6::Constant(1e9);
+  EXPECT_EQ(first_step_moves(params), 8u);  // the landmarks only
   params.relinearize_threshold = 1e9;
-  params.relinearize_thresholds['l'] = Vector3::Constant(1e-9);
-  IncrementalSmoother only_landmarks(params);
-  only_landmarks.update(p.graph.factors(), p.initial);
-  std::size_t moved = 0;
-  for (int k = 0; k < 5; ++k) {
-    const UpdateResult result = only_landmarks.update();
-    EXPECT_LE(result.variables_relinearized, 8u);  // the eight landmarks at most
-    moved += result.variables_relinearized;
-  }
-  EXPECT_GT(moved, 0u);
+  params.relinearize_thresholds = {{'x', Vector6::Constant(1e-9)}};
+  EXPECT_EQ(first_step_moves(params), 6u);  // the poses only
+  // Rotation entries of the poses huge, translations tiny: the poses still move (by translation).
+  params.relinearize_thresholds = {
+      {'x', (Vector6() << 1e9, 1e9, 1e9, 1e-9, 1e-9, 1e-9).finished()}};
+  EXPECT_EQ(first_step_moves(params), 6u);
 
   params.relinearize_threshold = 1e-9;
   params.relinearize_thresholds['l'] = Vector3::Constant(1e9);

@@ -172,11 +172,15 @@ TEST(FactorGraph, KeysAndErrorAndNullFactor) {
   EXPECT_THROW(graph.add(nullptr), InvalidArgument);
   EXPECT_TRUE(graph.empty());
   // Many at once, in order; one null among them adds none.
-  EXPECT_THROW(graph.add(std::vector<FactorPtr>{p.graph[0], nullptr}), InvalidArgument);
+  EXPECT_THROW(graph.addAll({p.graph[0], nullptr}), InvalidArgument);
   EXPECT_TRUE(graph.empty());
-  graph.add(p.graph.factors());
+  graph.addAll(p.graph.factors());
   EXPECT_EQ(graph.size(), p.graph.size());
   EXPECT_EQ(graph[3], p.graph[3]);
+  graph.addAll(graph.factors());  // its own factors: appended once more
+  EXPECT_EQ(graph.size(), 2 * p.graph.size());
+  EXPECT_EQ(graph[p.graph.size() + 3], p.graph[3]);
+  graph.add({std::make_shared<PriorFactor>(X(0), SE3(), NoiseModel::Isotropic(6, 1.0))});
 }
 
 TEST(LevenbergMarquardt, Sphere2500ReachesGtsamOptimum) {

@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
   const std::string dir = std::string(argv[1]) + "/";
   const lcl::io::Trajectory slam = lcl::io::readTrajectory(dir + "slam.tum");
   const auto scr =
-      lcl::frontends::scrByFrame(slam, lcl::io::readScrPoses(dir + "scr.tum"), {}, "scr.tum");
+      lcl::frontends::scrByFrame(slam, lcl::io::readScrPoses(dir + "scr.tum"), {}, dir + "scr.tum");
   const lcl::frontends::FusionConfig config;  // or loadFusionConfig("config/fusion.yaml")
   lcl::frontends::FusionPipeline pipeline(config.fusion, lcl::frontends::makeStrategy(config),
                                           lcl::frontends::scrSourceOf(scr));

@@ -220,7 +220,7 @@ TEST(TrajectoryFormats, RejectsKittiTimesOfWrongCountAndNonRotation) {
       {"0\n0.1\n", "count_times.txt:2: 2 times for 3 poses in "},
       {"0\nabc\n0.2\n", "count_times.txt:2: column 1 'abc' is not a number"},
       {"0\n0.2\n0.1\n", "count_times.txt:3: timestamp 0.1 goes backwards (previous 0.2)"},
-      {"0\n0.1 7\n0.2\n", "count_times.txt:2: "}};
+      {"0\n0.1 7\n0.2\n", "count_times.txt:2: expected 1 time (s), got 2 columns"}};
   for (const auto& [times, expected] : cases) {
     options.kitti_times_path = writeTempFile("count_times.txt", times);
     const std::string message = parseErrorOf(path, options);

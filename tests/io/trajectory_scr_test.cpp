@@ -179,7 +179,7 @@ TEST(SglocPredictions, ABadRowNamesItsFileLineAndProblem) {
   fx.files.frame_times.push_back(1326030976.5);
   message = sglocErrorOf(fx.files);
   EXPECT_NE(message.find(fx.files.pred_t_path), std::string::npos) << message;
-  EXPECT_NE(message.find("3"), std::string::npos) << message;
+  EXPECT_NE(message.find("2 rows, expected 3"), std::string::npos) << message;
 }
 
 TEST(SglocPredictions, RejectsMismatchedRowCounts) {

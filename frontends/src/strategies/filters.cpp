@@ -42,19 +42,19 @@ void WindowFilterParams::validate() const {
   }
   if (!(translation_thresh_m > 0.0) || !std::isfinite(translation_thresh_m)) {
     throw InvalidArgument("translation_thresh_m must be > 0 and finite, got " +
-                          std::to_string(translation_thresh_m));
+                          numberForMessage(translation_thresh_m));
   }
   if (!(rotation_thresh_rad > 0.0) || !std::isfinite(rotation_thresh_rad)) {
     throw InvalidArgument("rotation_thresh_rad must be > 0 and finite, got " +
-                          std::to_string(rotation_thresh_rad));
+                          numberForMessage(rotation_thresh_rad));
   }
   if (!(uncertainty_scale >= 0.0) || !std::isfinite(uncertainty_scale)) {
     throw InvalidArgument("uncertainty_scale must be >= 0 and finite, got " +
-                          std::to_string(uncertainty_scale));
+                          numberForMessage(uncertainty_scale));
   }
   if (!(bypass_sigma_m >= 0.0) || !std::isfinite(bypass_sigma_m)) {
     throw InvalidArgument("bypass_sigma_m must be >= 0 and finite, got " +
-                          std::to_string(bypass_sigma_m));
+                          numberForMessage(bypass_sigma_m));
   }
 }
 
@@ -132,7 +132,7 @@ FilterVerdict WindowMeanFilter::check(FrameAccess& frames, std::size_t i,
 
 void MahalanobisGateParams::validate() const {
   if (!(quantile > 0.0 && quantile < 1.0)) {
-    throw InvalidArgument("gate quantile must be in (0, 1), got " + std::to_string(quantile));
+    throw InvalidArgument("gate quantile must be in (0, 1), got " + numberForMessage(quantile));
   }
 }
 
@@ -162,7 +162,7 @@ double mahalanobisSquared(const Vector6& r, const Matrix6& covariance) {
 
 double chiSquare6Quantile(double p) {
   if (!(p > 0.0 && p < 1.0)) {
-    throw InvalidArgument("chi-square quantile: p must be in (0, 1), got " + std::to_string(p));
+    throw InvalidArgument("chi-square quantile: p must be in (0, 1), got " + numberForMessage(p));
   }
   double lo = 0.0, hi = 1.0;
   while (chiSquare6Cdf(hi) < p) hi *= 2.0;

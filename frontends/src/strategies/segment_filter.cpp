@@ -11,11 +11,11 @@ namespace lcl::frontends {
 void SegmentFilterParams::validate() const {
   if (!(jump_translation_m > 0.0) || !std::isfinite(jump_translation_m)) {
     throw InvalidArgument("jump_translation_m must be > 0 and finite, got " +
-                          std::to_string(jump_translation_m));
+                          numberForMessage(jump_translation_m));
   }
   if (!(jump_rotation_rad > 0.0) || !std::isfinite(jump_rotation_rad)) {
     throw InvalidArgument("jump_rotation_rad must be > 0 and finite, got " +
-                          std::to_string(jump_rotation_rad));
+                          numberForMessage(jump_rotation_rad));
   }
   if (max_link_gap_frames < 1) {
     throw InvalidArgument("max_link_gap_frames must be >= 1, got " +
@@ -23,7 +23,7 @@ void SegmentFilterParams::validate() const {
   }
   if (!(release_sigmas > 0.0) || !std::isfinite(release_sigmas)) {
     throw InvalidArgument("release_sigmas must be > 0 and finite, got " +
-                          std::to_string(release_sigmas));
+                          numberForMessage(release_sigmas));
   }
 }
 

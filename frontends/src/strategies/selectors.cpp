@@ -30,7 +30,7 @@ void TurningSelectorParams::validate() const {
   }
   if (!(angle_thresh_rad > 0.0) || !std::isfinite(angle_thresh_rad)) {
     throw InvalidArgument("angle_thresh_rad must be > 0 and finite, got " +
-                          std::to_string(angle_thresh_rad));
+                          numberForMessage(angle_thresh_rad));
   }
   if (post_turn_skip_frames < 0) {
     throw InvalidArgument("post_turn_skip_frames must be >= 0, got " +
@@ -69,7 +69,7 @@ bool TurningSelector::select(FrameAccess& frames, std::size_t i) {
 void UncertaintySelectorParams::validate() const {
   if (!(sigma_budget_m > 0.0) || !std::isfinite(sigma_budget_m)) {
     throw InvalidArgument("sigma_budget_m must be > 0 and finite, got " +
-                          std::to_string(sigma_budget_m));
+                          numberForMessage(sigma_budget_m));
   }
   if (min_gap_frames < 0) {
     throw InvalidArgument("min_gap_frames must be >= 0, got " + std::to_string(min_gap_frames));

@@ -19,9 +19,9 @@ class FactorGraph {
 
   /// Appends `factor`; throws InvalidArgument if it is null.
   void add(FactorPtr factor);
-  /// Appends each of `factors` in order (e.g. io::makeBetweenFactors' result); throws
-  /// InvalidArgument, adding none, if one is null.
-  void add(const std::vector<FactorPtr>& factors);
+  /// Appends each of `factors` in order (e.g. io::makeBetweenFactors' result, or another
+  /// graph's factors()); throws InvalidArgument, adding none, if one is null.
+  void addAll(std::vector<FactorPtr> factors);
   /// Appends `std::make_shared<F>(args...)`.
   template <class F, class... Args>
   void emplace(Args&&... args) {

@@ -11,6 +11,7 @@
 /// `piMargin` to pick the step (lie_group_testing.hpp does so for the Log Jacobian).
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <string>
 #include <vector>
@@ -93,8 +94,9 @@ inline std::vector<HardPose> hardPoses() {
   // Both sides of the small-angle switch of the Lie-group series (1e-2 rad in so3.cpp and
   // se3.cpp), and inside the series, with 100 m translations so that coupling terms count.
   for (const double angle : {1e-2 - 1e-9, 1e-2 + 1e-9, 5e-3, 1e-4}) {
-    poses.push_back({"rot_" + std::to_string(angle) + "_t_100m",
-                     SE3(SO3::Exp(angle * oblique), Vector3(100.0, -60.0, 30.0))});
+    char name[48];
+    std::snprintf(name, sizeof name, "rot_%.10g_t_100m", angle);  // both sides apart
+    poses.push_back({name, SE3(SO3::Exp(angle * oblique), Vector3(100.0, -60.0, 30.0))});
   }
   for (const double margin : {1e-3, 1e-4, 1e-5, 1e-6}) {
     for (const auto& [axis_name, axis] : axes) {
