@@ -63,6 +63,8 @@ INSTANTIATE_TEST_SUITE_P(
         MalformedCase{"TrailingGarbageInNumber",
                       std::string(kVertex0) + "VERTEX_SE3:QUAT 1 0 0 0.5abc 0 0 0 1\n", 2,
                       "field 4: '0.5abc' is not a number"},
+        MalformedCase{"PlusMinus", std::string(kVertex0) + "VERTEX_SE3:QUAT 1 +-1 0 0 0 0 0 1\n", 2,
+                      "field 2: '+-1' is not a number"},
         MalformedCase{"NaN", std::string(kVertex0) + "VERTEX_SE3:QUAT 1 nan 0 0 0 0 0 1\n", 2,
                       "field 2: non-finite value 'nan'"},
         MalformedCase{
@@ -125,6 +127,13 @@ TEST(G2oReader, SlightlyNonUnitQuaternionIsNormalized) {
   const Eigen::Quaterniond q = graph.values.at<SE3>(Key(3)).quaternion();
   EXPECT_NEAR(q.norm(), 1.0, 1e-15);
   EXPECT_NEAR(q.z(), 0.6 / std::hypot(0.6, 0.8004), 1e-15);
+}
+
+TEST(G2oReader, NumbersMayCarryALeadingPlusAsTrajectoryFilesMay) {
+  const TempDir dir;
+  const std::string path = dir.write("plus.g2o", "VERTEX_SE3:QUAT 3 +1.5 -2 +3e1 0 0 0 +1\n");
+  const G2oGraph graph = readG2o(path);
+  EXPECT_EQ(graph.values.at<SE3>(Key(3)).translation(), Vector3(1.5, -2.0, 30.0));
 }
 
 TEST(G2oReader, SkipsBlankAndCommentLinesAndCountsThem) {
