@@ -5,6 +5,8 @@ strategy: dense            # dense | interval | turning | uncertainty | none
 odometry:                  # BetweenFactor noise per frame, [omega; v] tangent
   rotation_sigma_rad: 0.002
   translation_sigma_m: 0.02
+  max_step_m: 10.0               # a larger SLAM step per frame is a SLAM failure (a break):
+  max_step_rad: 1.0              # its factor's sigmas become the step, SCR places what follows
   bias_window_frames: 0          # beyond the paper, 0 = off: estimate and remove a constant
   bias_min_prior_fraction: 0.3   # translation bias of the odometry (odometry_bias.hpp)
   bias_smoothing: 0.2

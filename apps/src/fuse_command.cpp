@@ -196,6 +196,7 @@ void runFuse(const FuseOptions& o) {
       .add("scr_priors_inserted", s.scr_priors_inserted)
       .add("scr_priors_retracted", s.scr_priors_retracted)
       .add("scr_priors_final", s.prior_frames.size())
+      .add("odometry_breaks", s.odometry_breaks.size())
       .add("loop_closures", s.loop_closures);
   if (config.fusion.odometry_bias.window_frames > 0) {
     const Vector3& b = s.odometry_bias;

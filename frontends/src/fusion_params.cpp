@@ -30,6 +30,8 @@ void requireRotationSigma(const char* name, double value) {
 void OdometryNoiseParams::validate() const {
   requireRotationSigma("odometry rotation_sigma_rad", rotation_sigma_rad);
   requirePositive("odometry translation_sigma_m", translation_sigma_m);
+  requirePositive("odometry max_step_m", max_step_m);
+  requirePositive("odometry max_step_rad", max_step_rad);
 }
 
 RobustKernelPtr makeKernelOrGaussian(const std::string& name, double parameter) {

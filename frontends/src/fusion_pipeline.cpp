@@ -285,6 +285,26 @@ struct FusionPipeline::Impl final : FrameAccess {
     }
   }
 
+  /// The odometry noise, or for a step beyond max_step_m / max_step_rad (a SLAM failure) one
+  /// as loose as the step itself.
+  NoiseModel odometryNoiseOfStep(std::size_t i, const SE3& T_step) {
+    const double distance = T_step.translation().norm();
+    const double angle = T_step.rotation().angle();
+    const OdometryNoiseParams& o = params.odometry;
+    if (distance <= o.max_step_m && angle <= o.max_step_rad) return odometry_noise;
+    const double sigma_m = std::max(distance, o.max_step_m);
+    const double sigma_rad = std::max(angle, o.max_step_rad);
+    if (!summary.odometry_breaks.empty() && summary.odometry_breaks.back() >= i) {
+      return poseNoise(sigma_rad, sigma_m);  // a frame built again (replay after a failure)
+    }
+    summary.odometry_breaks.push_back(i);
+    log("odometry break at frame " + std::to_string(i) + ": a SLAM step of " +
+        numberForMessage(distance) + " m / " + numberForMessage(angle) +
+        " rad, above the odometry's max_step_m / max_step_rad; its factor gets sigmas " +
+        numberForMessage(sigma_m) + " m / " + numberForMessage(sigma_rad) + " rad");
+    return poseNoise(sigma_rad, sigma_m);
+  }
+
   /// Variables and factors of frame i; `chained`: start X(i) from the estimate of X(i-1),
   /// otherwise from the anchor (frames replayed in one batch).
   void frameFactors(std::size_t i, bool chained, std::vector<FactorPtr>& factors, Values& values) {
@@ -302,10 +322,11 @@ struct FusionPipeline::Impl final : FrameAccess {
             poseNoise(params.anchor.rotation_tol_rad, params.anchor.translation_tol_m)));
       }
     } else {
-      const SE3 T_prev_curr = odometry_bias.corrected(slam[i - 1].between(slam[i]));
+      const SE3 T_slam_step = slam[i - 1].between(slam[i]);
+      const SE3 T_prev_curr = odometry_bias.corrected(T_slam_step);
       values.insert(X(i), chained ? estimate(i - 1) * T_prev_curr : summary.T_world_odom * slam[i]);
-      factors.push_back(
-          std::make_shared<BetweenFactor>(X(i - 1), X(i), T_prev_curr, odometry_noise));
+      factors.push_back(std::make_shared<BetweenFactor>(X(i - 1), X(i), T_prev_curr,
+                                                        odometryNoiseOfStep(i, T_slam_step)));
     }
     if (anchor_inliers.count(i)) queuePrior(i, *scr(i));
     addReadyLoops(i, factors);

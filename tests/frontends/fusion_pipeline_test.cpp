@@ -292,6 +292,40 @@ TEST(FusionPipeline, AnScrPoseThatIsNotFiniteCountsAsMissing) {
   EXPECT_LT(ate(r.T_world_body, c.gt), 1.0);
 }
 
+// A SLAM failure: from frame 300 on its poses are 50 m off (a relocalization jump). The step
+// is a break, its factor is loosened, and the SCR priors bring the estimate back at once.
+TEST(FusionPipeline, ASlamJumpIsABreakThatTheScrPriorsBridge) {
+  Case c = makeCase(600, 0, 0);
+  const SE3 jump(SO3(), Vector3(50.0, 0.0, 0.0));
+  for (std::size_t i = 300; i < c.slam.size(); ++i) c.slam[i] = jump * c.slam[i];
+  std::vector<std::string> lines;
+  FusionConfig config;
+  FusionPipeline pipeline(config.fusion, makeStrategy(config),
+                          [&](std::size_t i) { return std::optional<ScrMeasurement>(c.scr[i]); });
+  pipeline.setLogger([&lines](const std::string& line) { lines.push_back(line); });
+  for (const SE3& T : c.slam) pipeline.addFrame(T);
+  const FusionResult r = pipeline.finish();
+  EXPECT_EQ(r.summary.odometry_breaks, std::vector<std::size_t>{300});
+  EXPECT_EQ(std::count_if(lines.begin(), lines.end(),
+                          [](const std::string& line) {
+                            return line.find("odometry break at frame 300") != std::string::npos;
+                          }),
+            1);
+  const std::vector<SE3> after(r.T_world_body.begin() + 310, r.T_world_body.end());
+  const std::vector<SE3> gt_after(c.gt.begin() + 310, c.gt.end());
+  EXPECT_LT(ate(after, gt_after), 1.0);
+  EXPECT_LT(ate(r.T_world_body, c.gt), 1.0);
+
+  // The same stream without the break check (thresholds above the jump) follows the jump.
+  config.fusion.odometry.max_step_m = 100.0;
+  const FusionResult unchecked = run(c, config);
+  EXPECT_TRUE(unchecked.summary.odometry_breaks.empty());
+  EXPECT_GT(
+      ate(std::vector<SE3>(unchecked.T_world_body.begin() + 310, unchecked.T_world_body.end()),
+          gt_after),
+      10.0);
+}
+
 TEST(FusionPipeline, GroundTruthAnchorNeedsTheFirstPose) {
   FusionConfig config;
   config.fusion.anchor_mode = AnchorMode::kGroundTruthFirst;

@@ -33,6 +33,12 @@ namespace lcl::frontends {
 struct OdometryNoiseParams {
   double rotation_sigma_rad = 0.002;
   double translation_sigma_m = 0.02;
+  /// A SLAM step between two frames larger than these (m, rad) is a SLAM failure, not motion
+  /// (10 m per frame is 360 km/h at 10 Hz): its factor's sigmas become the step itself (at
+  /// least these), so that the SCR priors, no longer gated against the broken chain, place the
+  /// frames after it. Logged and counted in FusionSummary::odometry_breaks.
+  double max_step_m = 10.0;
+  double max_step_rad = 1.0;
   void validate() const;
 };
 
@@ -115,6 +121,9 @@ struct FusionSummary {
   /// Candidates rejected, by filter name ("no_scr_pose" when SCR had no pose).
   std::vector<std::pair<std::string, std::size_t>> rejections;
   std::size_t loop_closures = 0;
+  /// Frames whose SLAM step from the previous frame exceeded the odometry's max_step_m or
+  /// max_step_rad (its factor was loosened).
+  std::vector<std::size_t> odometry_breaks;
   /// Loop closures never applied: a frame they name did not arrive before finish().
   std::size_t loop_closures_unused = 0;
   /// Loop closures dropped because the smoother's update that took them threw.
