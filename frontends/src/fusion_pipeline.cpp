@@ -68,6 +68,7 @@ struct FusionPipeline::Impl final : FrameAccess {
   std::size_t processed = 0;
   bool anchored = false;
   std::vector<AnchorSample> anchor_samples;
+  std::size_t anchor_samples_taken = 0;  // over the run, the slid-out ones included
   std::unordered_set<std::size_t> anchor_inliers;
 
   std::vector<FactorPtr> pending_factors;
@@ -196,6 +197,7 @@ struct FusionPipeline::Impl final : FrameAccess {
     if (i % static_cast<std::size_t>(params.anchor.sample_spacing_frames) != 0) return;
     if (const std::optional<ScrMeasurement>& m = scr(i)) {
       anchor_samples.push_back({i, slam[i], m->T_world_body});
+      ++anchor_samples_taken;
     }
     if (anchor_samples.size() < static_cast<std::size_t>(params.anchor.num_samples)) return;
     const AnchorResult result = estimateAnchor(anchor_samples, params.anchor);
@@ -431,10 +433,20 @@ FusionResult FusionPipeline::finish() {
   const Clock::time_point start = Clock::now();
   Impl& s = *impl_;
   if (!s.anchored) {
+    const AnchorParams& a = s.params.anchor;
+    const std::string why =
+        s.anchor_samples_taken < static_cast<std::size_t>(a.num_samples)
+            ? std::to_string(s.anchor_samples_taken) + " SCR samples (SCR poses on every " +
+                  std::to_string(a.sample_spacing_frames) + "th frame), and the estimate needs " +
+                  std::to_string(a.num_samples)
+            : "no " + std::to_string(a.num_samples) + " consecutive of its " +
+                  std::to_string(s.anchor_samples_taken) + " SCR samples had " +
+                  std::to_string(a.min_inliers) + " that agree within " +
+                  numberForMessage(a.translation_tol_m) + " m and " +
+                  numberForMessage(a.rotation_tol_rad) + " rad";
     throw Error("FusionPipeline: no anchor for the world frame over " +
-                std::to_string(s.slam.size()) + " frames (" +
-                std::to_string(s.anchor_samples.size()) +
-                " SCR samples never agreed); try --anchor gt-first or looser anchor tolerances");
+                std::to_string(s.slam.size()) + " frames: " + why +
+                "; try --anchor gt-first, or the anchor's sample settings in the config");
   }
   s.catchUp(chiSquare6Quantile(s.params.retraction.quantile));  // after a failed update
   for (const StrategyDecision& decision : s.strategy.finish(s)) s.handle(decision);

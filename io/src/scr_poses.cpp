@@ -42,13 +42,16 @@ std::vector<ScrObservation> readScrPoses(const std::string& path, double quatern
   detail::checkNotEmpty(path, lines);
   std::vector<ScrObservation> observations;
   observations.reserve(lines.size());
+  // Integer nanoseconds in the first line's time: the whole file's times are (as readTrajectory
+  // reads a HeLiPR file), so that SCR and SLAM files stamped alike are read alike.
+  const bool nanoseconds = detail::isNanosecondTime(detail::splitFields(lines[0].text)[0]);
   for (const detail::DataLine& line : lines) {
     const std::vector<std::string> fields = detail::splitFields(line.text);
     detail::checkFieldCount(path, line, fields.size(), {8, 11},
                             "'t tx ty tz qx qy qz qw [inlier_ratio inlier_rmse num_points]'");
     const std::vector<double> v = detail::parseNumbers(path, line, fields);
     ScrObservation obs;
-    obs.t = v[0];
+    obs.t = nanoseconds ? detail::secondsOfNanosecondTime(path, line, fields[0]) : v[0];
     const SO3 R =
         detail::rotationFromQuaternion(path, line, v[7], v[4], v[5], v[6], quaternion_tolerance);
     obs.T_world_body = SE3(R, Vector3(v[1], v[2], v[3]));

@@ -95,6 +95,22 @@ std::vector<double> parseNumbers(const std::string& path, const DataLine& line,
   return numbers;
 }
 
+bool isNanosecondTime(const std::string& field) {
+  constexpr std::size_t kMinDigits = 16;
+  std::int64_t ns = 0;
+  return field.size() >= kMinDigits && parseInteger(field, &ns) && ns > 0;
+}
+
+double secondsOfNanosecondTime(const std::string& path, const DataLine& line,
+                               const std::string& field) {
+  std::int64_t ns = 0;
+  if (!parseInteger(field, &ns)) {
+    throw ParseError(path, line.number, "time '" + field + "' is not integer nanoseconds");
+  }
+  constexpr std::int64_t kNsPerS = 1000000000;
+  return static_cast<double>(ns / kNsPerS) + static_cast<double>(ns % kNsPerS) * 1e-9;
+}
+
 bool parseInteger(const std::string& field, std::int64_t* value) {
   if (field.empty()) return false;
   const std::size_t first = field[0] == '-' ? 1 : 0;

@@ -34,6 +34,15 @@ std::vector<double> parseNumbers(const std::string& path, const DataLine& line,
 /// Parses a field made only of decimal digits (optionally a leading '-') as int64.
 bool parseInteger(const std::string& field, std::int64_t* value);
 
+/// Whether a time column holds integer nanoseconds since 1970 (HeLiPR's ground truth, ROS
+/// stamps): a positive integer of at least 16 digits (such times have 19).
+bool isNanosecondTime(const std::string& field);
+
+/// The time (s) of an integer-nanosecond field, exact to the nanosecond as far as a double
+/// holds it; throws ParseError if the field is not an integer.
+double secondsOfNanosecondTime(const std::string& path, const DataLine& line,
+                               const std::string& field);
+
 /// Throws ParseError unless `fields` has one of the `allowed` counts.
 void checkFieldCount(const std::string& path, const DataLine& line, std::size_t count,
                      const std::vector<std::size_t>& allowed, const char* layout);

@@ -11,13 +11,6 @@ namespace {
 
 using detail::DataLine;
 
-constexpr std::size_t kMinHeliprTimeDigits = 16;
-
-bool isHeliprTime(const std::string& field) {
-  std::int64_t ns = 0;
-  return field.size() >= kMinHeliprTimeDigits && detail::parseInteger(field, &ns) && ns > 0;
-}
-
 // TUM and HeLiPR share the pose columns; only the time column differs.
 StampedPose parseTumLike(const std::string& path, const DataLine& line,
                          const TrajectoryReadOptions& options, bool nanoseconds) {
@@ -26,16 +19,7 @@ StampedPose parseTumLike(const std::string& path, const DataLine& line,
                           "8 columns 't tx ty tz qx qy qz qw' (or 11 with SCR fit statistics)");
   const std::vector<double> v = detail::parseNumbers(path, line, fields);
   StampedPose pose;
-  if (nanoseconds) {
-    std::int64_t ns = 0;
-    if (!detail::parseInteger(fields[0], &ns)) {
-      throw ParseError(path, line.number, "time '" + fields[0] + "' is not integer nanoseconds");
-    }
-    constexpr std::int64_t kNsPerS = 1000000000;
-    pose.t = static_cast<double>(ns / kNsPerS) + static_cast<double>(ns % kNsPerS) * 1e-9;
-  } else {
-    pose.t = v[0];
-  }
+  pose.t = nanoseconds ? detail::secondsOfNanosecondTime(path, line, fields[0]) : v[0];
   const SO3 R = detail::rotationFromQuaternion(path, line, v[7], v[4], v[5], v[6],
                                                options.quaternion_tolerance);
   pose.T_world_body = SE3(R, Vector3(v[1], v[2], v[3]));
@@ -79,7 +63,7 @@ TrajectoryFormat detectFromLine(const std::string& path, const DataLine& line) {
   } else {
     const std::vector<std::string> fields = detail::splitFields(line.text);
     if (fields.size() == 12) return TrajectoryFormat::kKitti;
-    if (fields.size() == 8 && isHeliprTime(fields[0])) return TrajectoryFormat::kHelipr;
+    if (fields.size() == 8 && detail::isNanosecondTime(fields[0])) return TrajectoryFormat::kHelipr;
     if (fields.size() == 8 || fields.size() == 11) return TrajectoryFormat::kTum;
   }
   throw ParseError(path, line.number,

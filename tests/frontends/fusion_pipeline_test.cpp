@@ -2,6 +2,8 @@
 // estimation robust to wrong first SCR poses.
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include <cmath>
 #include <limits>
 #include <random>
@@ -324,6 +326,42 @@ TEST(FusionPipeline, ASlamJumpIsABreakThatTheScrPriorsBridge) {
       ate(std::vector<SE3>(unchecked.T_world_body.begin() + 310, unchecked.T_world_body.end()),
           gt_after),
       10.0);
+}
+
+std::string finishError(const Case& c, const std::function<bool(std::size_t)>& has_scr,
+                        const std::function<SE3(std::size_t)>& scr_pose) {
+  FusionConfig config;
+  FusionPipeline pipeline(config.fusion, makeStrategy(config), [&](std::size_t i) {
+    return has_scr(i) ? std::optional<ScrMeasurement>(ScrMeasurement{scr_pose(i), std::nullopt})
+                      : std::nullopt;
+  });
+  for (const SE3& T : c.slam) pipeline.addFrame(T);
+  try {
+    pipeline.finish();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Without a world frame the error says why: too few samples, or samples that never agree.
+TEST(FusionPipeline, NoAnchorSaysWhy) {
+  const Case c = makeCase(600, 0, 0);
+  const std::string few = finishError(
+      c, [](std::size_t i) { return i == 3 || i == 30; },
+      [&](std::size_t i) { return c.scr[i].T_world_body; });
+  EXPECT_NE(few.find("over 600 frames: 1 SCR samples (SCR poses on every 15th frame), and the "
+                     "estimate needs 8"),
+            std::string::npos)
+      << few;
+  // Every SCR pose somewhere else, 100 m apart: no two agree.
+  const std::string scattered = finishError(
+      c, [](std::size_t) { return true; },
+      [](std::size_t i) { return SE3(SO3(), Vector3(100.0 * static_cast<double>(i), 0.0, 0.0)); });
+  EXPECT_NE(scattered.find("no 8 consecutive of its 40 SCR samples had 4 that agree within 3 m "
+                           "and 0.15 rad"),
+            std::string::npos)
+      << scattered;
 }
 
 TEST(FusionPipeline, GroundTruthAnchorNeedsTheFirstPose) {

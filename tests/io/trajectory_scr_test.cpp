@@ -40,6 +40,32 @@ TEST(ScrPoses, ReadsWithAndWithoutFitStatistics) {
   EXPECT_EQ(obs[1].T_world_body.translation(), Vector3(1, 2, 3));
 }
 
+// Stamped in integer nanoseconds like a HeLiPR or ROS trajectory: read in seconds, as
+// readTrajectory reads the SLAM file stamped the same way.
+TEST(ScrPoses, IntegerNanosecondTimesAreReadAsSeconds) {
+  const std::string path = writeTempFile("scr_ns.txt",
+                                         "1600000000000000000 1 2 3 0 0 0 1 0.5 0.4 2000\n"
+                                         "1600000000100000000 1 2 3 0 0 0 1\n");
+  const std::vector<ScrObservation> obs = readScrPoses(path);
+  ASSERT_EQ(obs.size(), 2u);
+  EXPECT_DOUBLE_EQ(obs[0].t, 1600000000.0);
+  EXPECT_DOUBLE_EQ(obs[1].t, 1600000000.1);
+  const std::vector<double> slam_times =
+      timesOf(readTrajectory(writeTempFile("slam_ns.txt", "1600000000100000000 0 0 0 0 0 0 1\n")));
+  EXPECT_DOUBLE_EQ(slam_times[0], obs[1].t);
+  const std::string mixed = writeTempFile(
+      "scr_ns_mixed.txt", "1600000000000000000 1 2 3 0 0 0 1\n1600000000.1 1 2 3 0 0 0 1\n");
+  try {
+    readScrPoses(mixed);
+    FAIL() << "no exception";
+  } catch (const ParseError& e) {
+    EXPECT_NE(
+        std::string(e.what()).find(mixed + ":2: time '1600000000.1' is not integer nanoseconds"),
+        std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(ScrPoses, RoundTripIsExact) {
   std::vector<ScrObservation> written;
   for (int k = 0; k < 10; ++k) {
