@@ -87,6 +87,14 @@ FuseInputs readInputs(const FuseOptions& o) {
   const std::vector<io::ScrObservation> scr = io::readScrPoses(o.scr);
   in.scr_trajectory = io::toTrajectory(scr);
   in.scr_by_frame = frontends::scrByFrame(in.slam, scr, {}, o.scr);
+  std::size_t repeated = 0;
+  for (std::size_t k = 1; k < scr.size(); ++k) repeated += scr[k].t == scr[k - 1].t ? 1 : 0;
+  if (repeated > 0) {
+    std::fprintf(stderr,
+                 "lcl fuse: %s: %zu timestamps repeat the one before; the first pose of each "
+                 "time is the one paired\n",
+                 o.scr.c_str(), repeated);
+  }
   if (!o.gt.empty()) in.gt = readGroundTruth(o, in.slam);
   if (!o.loops.empty()) {
     in.loops = io::readLoopClosures(o.loops);
@@ -164,6 +172,12 @@ void printTable(const eval::Metrics& scr, const eval::Metrics& slam, const eval:
   row("SCR", scr);
   row("SLAM", slam);
   row("fused", fused);
+  if (scr.associated_poses != fused.associated_poses) {
+    std::printf(
+        "(the SCR row is over the %zu ground-truth poses paired with an SCR pose; SLAM and "
+        "fused are over %zu)\n",
+        scr.associated_poses, fused.associated_poses);
+  }
 }
 
 void runFuse(const FuseOptions& o) {

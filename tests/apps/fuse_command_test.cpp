@@ -185,6 +185,28 @@ TEST(FuseCommand, RelativeErrorsOfATrajectoryShorterThan100mAreNull) {
   EXPECT_NE(r.run.out.find("n/a"), std::string::npos) << r.run.out;
 }
 
+// SCR on part of the run, and SCR timestamps given twice: both said, the run goes on.
+TEST(FuseCommand, PartialOrRepeatedScrIsNoted) {
+  const TempDir dir;
+  const std::string slam = dir.write("slam.tum", straightTum(0.0, 400));
+  const std::string gt = dir.write("gt.tum", straightTum(0.0, 400));
+  const FuseRun half = fuse(dir, slam, dir.write("half.tum", straightTum(20.0, 200)), {"--gt", gt});
+  ASSERT_EQ(half.run.exit_code, 0) << half.run.err;
+  EXPECT_NE(half.run.out.find("(the SCR row is over the 200 ground-truth poses paired with an SCR "
+                              "pose; SLAM and fused are over 400)"),
+            std::string::npos)
+      << half.run.out;
+  std::string twice;
+  std::istringstream lines(straightTum());
+  for (std::string line; std::getline(lines, line);) twice += line + "\n" + line + "\n";
+  const std::string repeated = dir.write("twice.tum", twice);
+  const FuseRun doubled = fuse(dir, dir.write("slam200.tum", straightTum()), repeated);
+  ASSERT_EQ(doubled.run.exit_code, 0) << doubled.run.err;
+  EXPECT_NE(doubled.run.err.find(repeated + ": 200 timestamps repeat the one before"),
+            std::string::npos)
+      << doubled.run.err;
+}
+
 TEST(FuseCommand, AConfigurationThatIsADirectoryIsAnError) {
   const TempDir dir;
   std::filesystem::create_directories(dir.file("config.yaml"));
