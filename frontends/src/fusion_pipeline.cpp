@@ -70,6 +70,7 @@ struct FusionPipeline::Impl final : FrameAccess {
   std::vector<AnchorSample> anchor_samples;
   std::size_t anchor_samples_taken = 0;  // over the run, the slid-out ones included
   std::unordered_set<std::size_t> anchor_inliers;
+  std::size_t gauge_frame = 0;  // the first anchor inlier: where the loose gauge prior sits
 
   std::vector<FactorPtr> pending_factors;
   std::vector<std::size_t> pending_records;  // index into records per pending prior factor
@@ -194,6 +195,12 @@ struct FusionPipeline::Impl final : FrameAccess {
       anchored = true;
       return;
     }
+    if (i > 0 && !anchor_samples.empty() && isBreak(slam[i - 1].between(slam[i]))) {
+      // The odometry frame moved: samples before the break propose another T_world_odom.
+      log("anchor: odometry break at frame " + std::to_string(i) + "; the " +
+          std::to_string(anchor_samples.size()) + " SCR samples before it are dropped");
+      anchor_samples.clear();
+    }
     if (i % static_cast<std::size_t>(params.anchor.sample_spacing_frames) != 0) return;
     if (const std::optional<ScrMeasurement>& m = scr(i)) {
       anchor_samples.push_back({i, slam[i], m->T_world_body});
@@ -208,6 +215,7 @@ struct FusionPipeline::Impl final : FrameAccess {
     }
     summary.T_world_odom = result.T_world_odom;
     anchor_inliers.insert(result.inlier_frames.begin(), result.inlier_frames.end());
+    gauge_frame = *std::min_element(result.inlier_frames.begin(), result.inlier_frames.end());
     anchored = true;
     log("anchor: T_world_odom from " + std::to_string(result.inlier_frames.size()) + " of " +
         std::to_string(anchor_samples.size()) + " SCR samples, frames 0.." + std::to_string(i) +
@@ -289,11 +297,16 @@ struct FusionPipeline::Impl final : FrameAccess {
 
   /// The odometry noise, or for a step beyond max_step_m / max_step_rad (a SLAM failure) one
   /// as loose as the step itself.
+  bool isBreak(const SE3& T_step) const {
+    return T_step.translation().norm() > params.odometry.max_step_m ||
+           T_step.rotation().angle() > params.odometry.max_step_rad;
+  }
+
   NoiseModel odometryNoiseOfStep(std::size_t i, const SE3& T_step) {
+    if (!isBreak(T_step)) return odometry_noise;
     const double distance = T_step.translation().norm();
     const double angle = T_step.rotation().angle();
     const OdometryNoiseParams& o = params.odometry;
-    if (distance <= o.max_step_m && angle <= o.max_step_rad) return odometry_noise;
     const double sigma_m = std::max(distance, o.max_step_m);
     const double sigma_rad = std::max(angle, o.max_step_rad);
     if (!summary.odometry_breaks.empty() && summary.odometry_breaks.back() >= i) {
@@ -316,12 +329,6 @@ struct FusionPipeline::Impl final : FrameAccess {
         factors.push_back(std::make_shared<PriorFactor>(
             X(0), *T_world_body_first,
             poseNoise(params.first_pose_sigma_rad, params.first_pose_sigma_m)));
-      } else {
-        // Gauge besides the anchor's inlier priors: the anchor's own pose of X(0), as loose
-        // as the consensus tolerances, so that it does not bias the result.
-        factors.push_back(std::make_shared<PriorFactor>(
-            X(0), summary.T_world_odom * slam[0],
-            poseNoise(params.anchor.rotation_tol_rad, params.anchor.translation_tol_m)));
       }
     } else {
       const SE3 T_slam_step = slam[i - 1].between(slam[i]);
@@ -329,6 +336,14 @@ struct FusionPipeline::Impl final : FrameAccess {
       values.insert(X(i), chained ? estimate(i - 1) * T_prev_curr : summary.T_world_odom * slam[i]);
       factors.push_back(std::make_shared<BetweenFactor>(X(i - 1), X(i), T_prev_curr,
                                                         odometryNoiseOfStep(i, T_slam_step)));
+    }
+    if (params.anchor_mode == AnchorMode::kEstimate && i == gauge_frame) {
+      // Gauge besides the anchor's inlier priors: the anchor's own pose of its first inlier
+      // frame (not of X(0): an odometry break may lie between), as loose as the consensus
+      // tolerances, so that it does not bias the result.
+      factors.push_back(std::make_shared<PriorFactor>(
+          X(i), summary.T_world_odom * slam[i],
+          poseNoise(params.anchor.rotation_tol_rad, params.anchor.translation_tol_m)));
     }
     if (anchor_inliers.count(i)) queuePrior(i, *scr(i));
     addReadyLoops(i, factors);

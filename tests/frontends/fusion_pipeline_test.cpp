@@ -318,6 +318,31 @@ TEST(FusionPipeline, ASlamJumpIsABreakThatTheScrPriorsBridge) {
   EXPECT_LT(ate(after, gt_after), 1.0);
   EXPECT_LT(ate(r.T_world_body, c.gt), 1.0);
 
+  // A jump before the world frame is found: the anchor drops its samples from before the
+  // break (they propose another T_world_odom), and the frames before it are placed too.
+  Case early = makeCase(600, 0, 0);
+  for (std::size_t i = 40; i < early.slam.size(); ++i) early.slam[i] = jump * early.slam[i];
+  std::vector<std::string> early_lines;
+  FusionPipeline early_pipeline(config.fusion, makeStrategy(config), [&](std::size_t i) {
+    return std::optional<ScrMeasurement>(early.scr[i]);
+  });
+  early_pipeline.setLogger(
+      [&early_lines](const std::string& line) { early_lines.push_back(line); });
+  for (const SE3& T : early.slam) early_pipeline.addFrame(T);
+  const FusionResult early_result = early_pipeline.finish();
+  EXPECT_EQ(early_result.summary.odometry_breaks, std::vector<std::size_t>{40});
+  EXPECT_NE(std::find_if(early_lines.begin(), early_lines.end(),
+                         [](const std::string& line) {
+                           return line.find(
+                                      "anchor: odometry break at frame 40; the 3 SCR "
+                                      "samples before it are dropped") != std::string::npos;
+                         }),
+            early_lines.end());
+  EXPECT_LT(ate(early_result.T_world_body, early.gt), 1.0);
+  const std::vector<SE3> before(early_result.T_world_body.begin(),
+                                early_result.T_world_body.begin() + 40);
+  EXPECT_LT(ate(before, std::vector<SE3>(early.gt.begin(), early.gt.begin() + 40)), 2.0);
+
   // The same stream without the break check (thresholds above the jump) follows the jump.
   config.fusion.odometry.max_step_m = 100.0;
   const FusionResult unchecked = run(c, config);
