@@ -295,13 +295,13 @@ struct FusionPipeline::Impl final : FrameAccess {
     }
   }
 
-  /// The odometry noise, or for a step beyond max_step_m / max_step_rad (a SLAM failure) one
-  /// as loose as the step itself.
+  /// Whether a SLAM step is beyond max_step_m / max_step_rad: a SLAM failure, not motion.
   bool isBreak(const SE3& T_step) const {
     return T_step.translation().norm() > params.odometry.max_step_m ||
            T_step.rotation().angle() > params.odometry.max_step_rad;
   }
 
+  /// The odometry noise, or for a break one as loose as the step itself (logged once).
   NoiseModel odometryNoiseOfStep(std::size_t i, const SE3& T_step) {
     if (!isBreak(T_step)) return odometry_noise;
     const double distance = T_step.translation().norm();
