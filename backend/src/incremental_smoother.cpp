@@ -27,19 +27,16 @@ void IncrementalSmootherParams::validate() const {
                           numberForMessage(relinearize_threshold));
   }
   for (const auto& [symbol, thresholds] : relinearize_thresholds) {
-    if (thresholds.size() < 1 || thresholds.size() > 6 || !thresholds.allFinite() ||
-        !(thresholds.minCoeff() > 0)) {
-      throw InvalidArgument(std::string("IncrementalSmootherParams.relinearize_thresholds['") +
-                            symbol + "'] must have 1 to 6 finite entries > 0, got [" +
-                            [&] {
-                              std::string text;
-                              for (Eigen::Index e = 0; e < thresholds.size(); ++e) {
-                                text += (e ? " " : "") + numberForMessage(thresholds[e]);
-                              }
-                              return text;
-                            }() +
-                            "]");
+    if (thresholds.size() >= 1 && thresholds.size() <= 6 && thresholds.allFinite() &&
+        thresholds.minCoeff() > 0) {
+      continue;
     }
+    std::string entries;
+    for (Eigen::Index e = 0; e < thresholds.size(); ++e) {
+      entries += (e ? " " : "") + numberForMessage(thresholds[e]);
+    }
+    throw InvalidArgument(std::string("IncrementalSmootherParams.relinearize_thresholds['") +
+                          symbol + "'] must have 1 to 6 finite entries > 0, got [" + entries + "]");
   }
   if (relinearize_skip < 1) {
     throw InvalidArgument("IncrementalSmootherParams.relinearize_skip must be >= 1, got " +

@@ -84,33 +84,31 @@ class NanPrior final : public UnaryFactor<6, SE3> {
   }
 };
 
-TEST(BatchSolvers, NonFiniteResidualThrowsNamingTheFactorKeys) {
-  TestProblem p = noisyLoop(6, 0.02);
-  p.graph.emplace<NanPrior>(X(4));
+/// Every batch solver throws an E whose message contains `words` on `p`.
+template <class E>
+void expectEveryBatchSolverThrows(const TestProblem& p, const std::string& words) {
   for (SolverKind kind :
        {SolverKind::kGaussNewton, SolverKind::kLevenbergMarquardt, SolverKind::kCeres}) {
     try {
       solve(kind, p.graph, p.initial);
-      ADD_FAILURE() << nameOf(kind) << ": expected NumericalError";
-    } catch (const NumericalError& e) {
-      EXPECT_NE(std::string(e.what()).find("x4"), std::string::npos) << e.what();
+      ADD_FAILURE() << nameOf(kind) << ": no exception";
+    } catch (const E& e) {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos)
+          << nameOf(kind) << ": " << e.what();
     }
   }
+}
+
+TEST(BatchSolvers, NonFiniteResidualThrowsNamingTheFactorKeys) {
+  TestProblem p = noisyLoop(6, 0.02);
+  p.graph.emplace<NanPrior>(X(4));
+  expectEveryBatchSolverThrows<NumericalError>(p, "x4");
 }
 
 TEST(BatchSolvers, AJacobianOfTheWrongShapeThrowsNamingTheFactorKeys) {
   TestProblem p = noisyLoop(6, 0.02);
   p.graph.add(std::make_shared<testing::WrongShapePrior>(X(3)));
-  for (SolverKind kind :
-       {SolverKind::kGaussNewton, SolverKind::kLevenbergMarquardt, SolverKind::kCeres}) {
-    try {
-      solve(kind, p.graph, p.initial);
-      ADD_FAILURE() << nameOf(kind) << ": expected InvalidArgument";
-    } catch (const InvalidArgument& e) {
-      EXPECT_NE(std::string(e.what()).find("x3) is 6x7, expected 6x6"), std::string::npos)
-          << e.what();
-    }
-  }
+  expectEveryBatchSolverThrows<InvalidArgument>(p, "x3) is 6x7, expected 6x6");
 }
 
 TEST(BatchSolvers, AnIterationBudgetIsReportedAsTheIterationsMade) {
