@@ -1,6 +1,7 @@
 # lcl fuse: default configuration (every key shown with its default; docs/strategies.md).
 # Units: metres, radians, frames. `lcl fuse --strategy/--interval/--anchor/--no-gate` override.
 strategy: dense            # dense | interval | turning | uncertainty | none
+scr_retry_frames: 10       # a selected frame without an SCR pose passes to the next ones (0: dropped)
 
 odometry:                  # BetweenFactor noise per frame, [omega; v] tangent
   rotation_sigma_rad: 0.002

@@ -207,6 +207,7 @@ void runFuse(const FuseOptions& o) {
   json.add("strategy", frontends::toString(config.strategy))
       .add("frames", s.frames)
       .add("scr_queries", s.scr_queries)
+      .add("scr_queries_without_pose", s.scr_queries_without_pose)
       .add("scr_priors_inserted", s.scr_priors_inserted)
       .add("scr_priors_retracted", s.scr_priors_retracted)
       .add("scr_priors_final", s.prior_frames.size())
@@ -250,13 +251,17 @@ void runFuse(const FuseOptions& o) {
       .add("frame_ms_p50", eval::percentile(s.frame_ms, 0.5))
       .add("frame_ms_p99", eval::percentile(s.frame_ms, 0.99));
   json.add("timing", timing);
+  const std::string without_pose =
+      s.scr_queries_without_pose > 0
+          ? "; " + std::to_string(s.scr_queries_without_pose) + " without a pose"
+          : std::string();
   std::printf(
-      "frames %zu, SCR queries %zu (%.2f %%), priors %zu inserted, %zu retracted; "
+      "frames %zu, SCR queries %zu (%.2f %%%s), priors %zu inserted, %zu retracted; "
       "%.3f s total, %.4f / %.4f ms per frame (p50 / p99)\n",
       s.frames, s.scr_queries,
       100.0 * static_cast<double>(s.scr_queries) / static_cast<double>(s.frames),
-      s.scr_priors_inserted, s.scr_priors_retracted, s.total_s, eval::percentile(s.frame_ms, 0.5),
-      eval::percentile(s.frame_ms, 0.99));
+      without_pose.c_str(), s.scr_priors_inserted, s.scr_priors_retracted, s.total_s,
+      eval::percentile(s.frame_ms, 0.5), eval::percentile(s.frame_ms, 0.99));
 
   io::OutputFiles outputs;
   const fs::path out(o.out);

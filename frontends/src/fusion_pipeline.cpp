@@ -69,6 +69,7 @@ struct FusionPipeline::Impl final : FrameAccess {
   bool anchored = false;
   std::vector<AnchorSample> anchor_samples;
   std::size_t anchor_samples_taken = 0;  // over the run, the slid-out ones included
+  bool anchor_sample_due = false;
   std::unordered_set<std::size_t> anchor_inliers;
   std::size_t gauge_frame = 0;  // the first anchor inlier: where the loose gauge prior sits
 
@@ -124,6 +125,7 @@ struct FusionPipeline::Impl final : FrameAccess {
       slot.measurement = scr_source(i);
       ++summary.scr_queries;
       if (slot.measurement) dropIfInvalid(i, slot.measurement);
+      if (!slot.measurement) ++summary.scr_queries_without_pose;
     }
     return slot.measurement;
   }
@@ -201,11 +203,17 @@ struct FusionPipeline::Impl final : FrameAccess {
           std::to_string(anchor_samples.size()) + " SCR samples before it are dropped");
       anchor_samples.clear();
     }
-    if (i % static_cast<std::size_t>(params.anchor.sample_spacing_frames) != 0) return;
-    if (const std::optional<ScrMeasurement>& m = scr(i)) {
-      anchor_samples.push_back({i, slam[i], m->T_world_body});
-      ++anchor_samples_taken;
+    // A sample is due every sample_spacing_frames; it is the first frame from there with an
+    // SCR pose (SCR files often skip frames).
+    if (i % static_cast<std::size_t>(params.anchor.sample_spacing_frames) == 0) {
+      anchor_sample_due = true;
     }
+    if (!anchor_sample_due) return;
+    const std::optional<ScrMeasurement>& m = scr(i);
+    if (!m) return;
+    anchor_sample_due = false;
+    anchor_samples.push_back({i, slam[i], m->T_world_body});
+    ++anchor_samples_taken;
     if (anchor_samples.size() < static_cast<std::size_t>(params.anchor.num_samples)) return;
     const AnchorResult result = estimateAnchor(anchor_samples, params.anchor);
     if (!result.found) {
@@ -451,8 +459,8 @@ FusionResult FusionPipeline::finish() {
     const AnchorParams& a = s.params.anchor;
     const std::string why =
         s.anchor_samples_taken < static_cast<std::size_t>(a.num_samples)
-            ? std::to_string(s.anchor_samples_taken) + " SCR samples (SCR poses on every " +
-                  std::to_string(a.sample_spacing_frames) + "th frame), and the estimate needs " +
+            ? std::to_string(s.anchor_samples_taken) + " SCR samples (one every " +
+                  std::to_string(a.sample_spacing_frames) + " frames), and the estimate needs " +
                   std::to_string(a.num_samples)
             : "no " + std::to_string(a.num_samples) + " consecutive of its " +
                   std::to_string(s.anchor_samples_taken) + " SCR samples had " +

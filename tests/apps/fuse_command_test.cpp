@@ -207,6 +207,23 @@ TEST(FuseCommand, PartialOrRepeatedScrIsNoted) {
       << doubled.run.err;
 }
 
+// SCR on every other frame: the queries on frames without a pose are counted apart.
+TEST(FuseCommand, CountsTheScrQueriesWithoutAPose) {
+  const TempDir dir;
+  std::string odd_frames;
+  std::istringstream lines(straightTum(0.0, 400));
+  int k = 0;
+  for (std::string line; std::getline(lines, line); ++k) {
+    if (k % 2 == 1) odd_frames += line + "\n";
+  }
+  const FuseRun r = fuse(dir, dir.write("slam.tum", straightTum(0.0, 400)),
+                         dir.write("odd.tum", odd_frames), {"--strategy", "interval"});
+  ASSERT_EQ(r.run.exit_code, 0) << r.run.err;
+  EXPECT_NE(r.run.out.find(" without a pose), priors "), std::string::npos) << r.run.out;
+  EXPECT_NE(io::testing::readText(r.out_dir + "/metrics.json").find("\"scr_queries_without_pose\""),
+            std::string::npos);
+}
+
 TEST(FuseCommand, AConfigurationThatIsADirectoryIsAnError) {
   const TempDir dir;
   std::filesystem::create_directories(dir.file("config.yaml"));

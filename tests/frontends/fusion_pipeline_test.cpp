@@ -2,9 +2,9 @@
 // estimation robust to wrong first SCR poses.
 #include <gtest/gtest.h>
 
-#include <functional>
-
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <random>
 #include <string>
@@ -370,12 +370,42 @@ std::string finishError(const Case& c, const std::function<bool(std::size_t)>& h
 }
 
 // Without a world frame the error says why: too few samples, or samples that never agree.
+// SCR at a third of the LiDAR rate, on frames 1, 4, 7, ...: no multiple of the anchor's sample
+// spacing (15) or of the interval (60) has a pose, so each takes the next frame with one.
+TEST(FusionPipeline, ScrAtALowerRateThanTheLidarStillAnchorsAndPlacesSparsePriors) {
+  const Case c = makeCase(600, 0, 0);
+  const auto run_third_rate = [&](int retry_frames) {
+    FusionConfig config;
+    config.strategy = StrategyKind::kInterval;
+    config.interval_frames = 60;
+    config.scr_retry_frames = retry_frames;
+    FusionPipeline pipeline(config.fusion, makeStrategy(config), [&](std::size_t i) {
+      return i % 3 == 1 ? std::optional<ScrMeasurement>(c.scr[i]) : std::nullopt;
+    });
+    for (const SE3& T : c.slam) pipeline.addFrame(T);
+    return pipeline.finish();
+  };
+  const FusionResult retried = run_third_rate(10);
+  const std::vector<std::size_t>& frames = retried.summary.prior_frames;
+  // The anchor's samples are frames 1, 16, ..., 106; the interval's after them 121, ..., 541.
+  for (std::size_t k = 2; k < 10; ++k) {
+    EXPECT_NE(std::find(frames.begin(), frames.end(), 60 * k + 1), frames.end()) << 60 * k + 1;
+  }
+  EXPECT_GT(retried.summary.scr_queries_without_pose, 0u);
+  EXPECT_LT(retried.summary.scr_queries_without_pose, retried.summary.scr_queries);
+  const FusionResult dropped = run_third_rate(0);
+  EXPECT_LE(
+      *std::max_element(dropped.summary.prior_frames.begin(), dropped.summary.prior_frames.end()),
+      106u);
+  EXPECT_LT(ate(retried.T_world_body, c.gt), 0.5 * ate(dropped.T_world_body, c.gt));
+}
+
 TEST(FusionPipeline, NoAnchorSaysWhy) {
   const Case c = makeCase(600, 0, 0);
   const std::string few = finishError(
       c, [](std::size_t i) { return i == 3 || i == 30; },
       [&](std::size_t i) { return c.scr[i].T_world_body; });
-  EXPECT_NE(few.find("over 600 frames: 1 SCR samples (SCR poses on every 15th frame), and the "
+  EXPECT_NE(few.find("over 600 frames: 2 SCR samples (one every 15 frames), and the "
                      "estimate needs 8"),
             std::string::npos)
       << few;

@@ -209,5 +209,47 @@ TEST(Strategy, ReportsAFrameWithoutAnScrPose) {
   EXPECT_EQ(decision->rejected_by, "no_scr_pose");
 }
 
+// SCR at a third of the LiDAR rate (frames 1, 4, 7, ...): a selection on a frame without a pose
+// passes to the next frames until one has a pose, within the retry budget.
+TEST(Strategy, PassesASelectionWithoutAnScrPoseOnToTheNextFrames) {
+  const auto decide_all = [](std::size_t retry_frames, std::size_t scr_every) {
+    SyntheticStream stream(SyntheticStream::drive(60, 1.0, {}));
+    for (std::size_t i = 0; i < 60; ++i) {
+      if (i % scr_every != 1) stream.dropScr(i);
+    }
+    Strategy strategy(std::make_unique<IntervalSelector>(20), {}, retry_frames);
+    std::vector<StrategyDecision> decisions;
+    for (std::size_t n = 0; n < 60; ++n) {
+      stream.setNewest(n);
+      if (auto d = strategy.step(stream)) decisions.push_back(*d);
+    }
+    return std::make_pair(decisions, stream.queries());
+  };
+  const auto [retried, retried_queries] = decide_all(10, 3);
+  std::vector<std::size_t> accepted;
+  for (const StrategyDecision& d : retried) {
+    if (d.accepted) accepted.push_back(d.frame);
+  }
+  // 0 -> 1, 20 -> 22, 40 -> 43 (frame 40 is 1 mod 3: 40 itself has a pose).
+  EXPECT_EQ(accepted, (std::vector<std::size_t>{1, 22, 40}));
+  EXPECT_EQ(retried.size(), 6u);  // and 0, 20, 21 without a pose
+  EXPECT_EQ(retried_queries, 6u);
+
+  const auto [dropped, dropped_queries] = decide_all(0, 3);
+  ASSERT_EQ(dropped.size(), 3u);
+  EXPECT_EQ(dropped[0].rejected_by, "no_scr_pose");
+  EXPECT_EQ(dropped[1].rejected_by, "no_scr_pose");
+  EXPECT_TRUE(dropped[2].accepted);
+  EXPECT_EQ(dropped_queries, 3u);
+
+  // SCR on frames 1 and 31 only: frame 1 is reached from 0, but the budget of 10 frames runs
+  // out before 31 after the selection at 20 (frames 20..30 tried) and at 40 (40..50).
+  const auto [short_budget, short_queries] = decide_all(10, 30);
+  std::size_t accepted_count = 0;
+  for (const StrategyDecision& d : short_budget) accepted_count += d.accepted;
+  EXPECT_EQ(accepted_count, 1u);
+  EXPECT_EQ(short_queries, 2u + 11u + 11u);
+}
+
 }  // namespace
 }  // namespace lcl::frontends

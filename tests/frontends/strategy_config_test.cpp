@@ -136,6 +136,18 @@ TEST(StrategyConfig, EveryRangeErrorOfTheShippedFileNamesItsKeyAndLine) {
   EXPECT_GT(rejected, 40);  // the file's numeric keys mostly have a range
 }
 
+TEST(StrategyConfig, ReadsTheTopLevelRetryBudget) {
+  EXPECT_EQ(parseFusionConfig("scr_retry_frames: 0\n").scr_retry_frames, 0);
+  EXPECT_EQ(FusionConfig{}.scr_retry_frames, 10);
+  const std::string negative = errorOf("strategy: interval\nscr_retry_frames: -1\n");
+  EXPECT_NE(
+      negative.find("test.yaml:2: key 'scr_retry_frames': scr_retry_frames must be >= 0, got -1"),
+      std::string::npos)
+      << negative;
+  EXPECT_NE(errorOf("scr_retry_frames: 2.5\n").find("test.yaml:1: key 'scr_retry_frames'"),
+            std::string::npos);
+}
+
 TEST(StrategyConfig, RejectsASectionOrAFileThatIsNotAMapping) {
   EXPECT_NE(
       errorOf("strategy: dense\ngate: 5\n").find("test.yaml:2: section 'gate' must be a mapping"),

@@ -6,8 +6,9 @@
 
 namespace lcl::frontends {
 
-Strategy::Strategy(std::unique_ptr<Selector> selector, std::vector<std::unique_ptr<Filter>> filters)
-    : selector_(std::move(selector)), filters_(std::move(filters)) {
+Strategy::Strategy(std::unique_ptr<Selector> selector, std::vector<std::unique_ptr<Filter>> filters,
+                   std::size_t retry_frames)
+    : selector_(std::move(selector)), filters_(std::move(filters)), retry_frames_(retry_frames) {
   if (!selector_) throw InvalidArgument("Strategy: selector is null");
   delay_ = selector_->delay();
   for (std::size_t k = 0; k < filters_.size(); ++k) {
@@ -32,7 +33,10 @@ std::vector<StrategyDecision> Strategy::finish(FrameAccess& frames) {
 }
 
 std::optional<StrategyDecision> Strategy::decide(FrameAccess& frames, std::size_t i) {
-  if (!selector_->select(frames, i)) return std::nullopt;
+  // The selector sees every frame (it may count frames since its last choice).
+  const bool selected = selector_->select(frames, i);
+  if (!selected && retries_left_ == 0) return std::nullopt;
+  retries_left_ = selected ? retry_frames_ : retries_left_ - 1;
   StrategyDecision decision;
   decision.frame = i;
   decision.scr = frames.scr(i);
@@ -40,6 +44,7 @@ std::optional<StrategyDecision> Strategy::decide(FrameAccess& frames, std::size_
     decision.rejected_by = "no_scr_pose";
     return decision;
   }
+  retries_left_ = 0;
   std::size_t passed = 0;
   for (; passed < filters_.size(); ++passed) {
     if (!filters_[passed]->check(frames, i, *decision.scr).accepted) {

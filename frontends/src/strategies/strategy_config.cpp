@@ -180,10 +180,20 @@ StrategyKind parseStrategyKind(const std::string& name) {
                         "' (expected dense, interval, turning, uncertainty or none)");
 }
 
-void FusionConfig::validate() const {
-  if (interval_frames < 1) {
-    throw InvalidArgument("interval_frames must be >= 1, got " + std::to_string(interval_frames));
+namespace {
+
+void requireAtLeast(const char* name, int value, int least) {
+  if (value < least) {
+    throw InvalidArgument(std::string(name) + " must be >= " + std::to_string(least) + ", got " +
+                          std::to_string(value));
   }
+}
+
+}  // namespace
+
+void FusionConfig::validate() const {
+  requireAtLeast("scr_retry_frames", scr_retry_frames, 0);
+  requireAtLeast("interval_frames", interval_frames, 1);
   turning.validate();
   uncertainty.validate();
   motion_consistency.validate();
@@ -201,7 +211,11 @@ FusionConfig readSections(const std::string& source, const YAML::Node& root) {
   SectionReader top(source, root, "");
   std::string strategy = toString(c.strategy);
   top.read("strategy", strategy);
-  top.validate([&] { c.strategy = parseStrategyKind(strategy); });
+  top.read("scr_retry_frames", c.scr_retry_frames);
+  top.validate([&] {
+    c.strategy = parseStrategyKind(strategy);
+    requireAtLeast("scr_retry_frames", c.scr_retry_frames, 0);
+  });
   top.rejectUnknownKeys({"odometry", "scr_prior", "anchor", "interval", "turning", "uncertainty",
                          "motion_consistency", "window_mean", "segment", "gate", "retraction",
                          "loops", "smoother"});
@@ -257,12 +271,7 @@ FusionConfig readSections(const std::string& source, const YAML::Node& root) {
   SectionReader interval(source, root, "interval");
   interval.read("interval_frames", c.interval_frames);
   interval.rejectUnknownKeys();
-  interval.validate([&] {
-    if (c.interval_frames < 1) {
-      throw InvalidArgument("interval_frames must be >= 1, got " +
-                            std::to_string(c.interval_frames));
-    }
-  });
+  interval.validate([&] { requireAtLeast("interval_frames", c.interval_frames, 1); });
 
   SectionReader turning(source, root, "turning");
   turning.read("keyframe_win_len", c.turning.keyframe_win_len);
@@ -383,7 +392,8 @@ Strategy makeStrategy(const FusionConfig& config) {
   if (config.gate_enabled && config.strategy != StrategyKind::kNone) {
     filters.push_back(std::make_unique<MahalanobisGate>(config.gate));
   }
-  return Strategy(std::move(selector), std::move(filters));
+  return Strategy(std::move(selector), std::move(filters),
+                  static_cast<std::size_t>(config.scr_retry_frames));
 }
 
 }  // namespace lcl::frontends

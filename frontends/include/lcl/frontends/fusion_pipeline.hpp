@@ -116,6 +116,9 @@ struct FusionSummary {
   std::size_t frames = 0;
   /// Frames whose SCR pose was requested (anchor samples included).
   std::size_t scr_queries = 0;
+  /// Of those, the frames the source had no valid pose for (an SCR file at a lower rate than
+  /// the LiDAR: a selection is then retried on the next frames, strategy.hpp).
+  std::size_t scr_queries_without_pose = 0;
   std::size_t scr_priors_inserted = 0;
   std::size_t scr_priors_retracted = 0;
   /// Candidates rejected, by filter name ("no_scr_pose" when SCR had no pose).

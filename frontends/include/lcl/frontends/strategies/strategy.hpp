@@ -3,7 +3,9 @@
 /// A strategy = one selector, then a list of filters (each must accept). It decides about
 /// frame `newest - delay()` after each new frame, where delay is the largest delay of its
 /// parts, and about the remaining frames at the end of the stream (finish()), with windows
-/// clipped there.
+/// clipped there. A selected frame without an SCR pose (the localizer gave none, or the SCR
+/// file has no pose at that time: SCR often runs at a lower rate than the LiDAR) passes its
+/// selection on to the following frames, up to `retry_frames` of them, until one has a pose.
 
 #include <memory>
 #include <optional>
@@ -29,7 +31,8 @@ struct StrategyDecision {
 class Strategy {
  public:
   /// Throws InvalidArgument if `selector` or a filter is null.
-  Strategy(std::unique_ptr<Selector> selector, std::vector<std::unique_ptr<Filter>> filters);
+  Strategy(std::unique_ptr<Selector> selector, std::vector<std::unique_ptr<Filter>> filters,
+           std::size_t retry_frames = 0);
 
   /// Frames between the newest one and the one decided.
   std::size_t delay() const { return delay_; }
@@ -48,8 +51,11 @@ class Strategy {
 
   std::unique_ptr<Selector> selector_;
   std::vector<std::unique_ptr<Filter>> filters_;
+  std::size_t retry_frames_ = 0;
   std::size_t delay_ = 0;
   std::size_t next_frame_ = 0;
+  /// Frames still to try after a selected frame without an SCR pose.
+  std::size_t retries_left_ = 0;
 };
 
 }  // namespace lcl::frontends

@@ -29,6 +29,9 @@ StrategyKind parseStrategyKind(const std::string& name);
 
 struct FusionConfig {
   StrategyKind strategy = StrategyKind::kDense;
+  /// A selected frame without an SCR pose passes its selection on to the next frames, up to
+  /// this many (strategy.hpp); 0 drops it. 10 frames are 1 s at 10 Hz.
+  int scr_retry_frames = 10;
   /// N of the interval selector (frames).
   int interval_frames = 100;
   TurningSelectorParams turning;
