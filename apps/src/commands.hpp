@@ -5,6 +5,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
+#include <cstdlib>
 #include <string>
 
 namespace lcl::apps {
@@ -27,6 +29,21 @@ inline CLI::Validator positiveInteger() {
         return "";
       },
       "INT>=1");
+}
+
+/// A number option that must be finite and > 0 ("must be a number > 0, got '0'").
+inline CLI::Validator positiveFiniteNumber() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double value = std::strtod(text.c_str(), &end);
+        if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(value) ||
+            !(value > 0.0)) {
+          return "must be a number > 0, got '" + text + "'";
+        }
+        return "";
+      },
+      "NUM>0");
 }
 
 void addOptimizeCommand(CLI::App& app);

@@ -25,6 +25,7 @@
 #include "lcl/frontends/scr_frames.hpp"
 #include "lcl/frontends/strategies/strategy_config.hpp"
 #include "lcl/io/association.hpp"
+#include "lcl/io/extrinsics.hpp"
 #include "lcl/io/loops.hpp"
 #include "lcl/io/output_files.hpp"
 #include "lcl/io/scr_poses.hpp"
@@ -43,6 +44,8 @@ struct FuseOptions {
   int interval = 0;      // 0: the config's
   std::string anchor;    // empty: the config's
   bool no_gate = false;
+  std::string body_extrinsic;  // empty: the SLAM and SCR bodies are one
+  double scr_max_dt_s = io::AssociationParams{}.max_time_difference_s;
 };
 
 struct FuseInputs {
@@ -78,6 +81,12 @@ FuseInputs readInputs(const FuseOptions& o) {
   FuseInputs in;
   const LoadedTrajectory slam = loadTrajectory(o.slam, "auto", o.slam_times, "--slam-times");
   in.slam = slam.poses;
+  std::optional<SE3> T_bodySlam_bodyScr;
+  if (!o.body_extrinsic.empty()) {
+    // Fusion, outputs and metrics in the body of the SCR poses and the ground truth.
+    T_bodySlam_bodyScr = io::parseBodyExtrinsic(o.body_extrinsic);
+    in.slam = io::applyBodyExtrinsic(in.slam, *T_bodySlam_bodyScr);
+  }
   if (!slam.has_real_times) {
     std::fprintf(stderr,
                  "lcl fuse: %s: KITTI poses without times; frame i is taken at i * 0.1 s for "
@@ -86,7 +95,9 @@ FuseInputs readInputs(const FuseOptions& o) {
   }
   const std::vector<io::ScrObservation> scr = io::readScrPoses(o.scr);
   in.scr_trajectory = io::toTrajectory(scr);
-  in.scr_by_frame = frontends::scrByFrame(in.slam, scr, {}, o.scr);
+  io::AssociationParams association;
+  association.max_time_difference_s = o.scr_max_dt_s;
+  in.scr_by_frame = frontends::scrByFrame(in.slam, scr, association, o.scr);
   std::size_t repeated = 0;
   for (std::size_t k = 1; k < scr.size(); ++k) repeated += scr[k].t == scr[k - 1].t ? 1 : 0;
   if (repeated > 0) {
@@ -98,6 +109,7 @@ FuseInputs readInputs(const FuseOptions& o) {
   if (!o.gt.empty()) in.gt = readGroundTruth(o, in.slam);
   if (!o.loops.empty()) {
     in.loops = io::readLoopClosures(o.loops);
+    if (T_bodySlam_bodyScr) in.loops = io::applyBodyExtrinsic(in.loops, *T_bodySlam_bodyScr);
     for (const io::LoopClosure& loop : in.loops) {
       if (std::max(loop.i, loop.j) >= in.slam.size()) {
         throw ParseError(o.loops, loop.line,
@@ -230,7 +242,9 @@ void runFuse(const FuseOptions& o) {
     eval::MetricsParams first_pose;
     first_pose.alignment = eval::Alignment::kFirstPose;
     const eval::Metrics slam_m = eval::computeMetrics(in.slam, *in.gt, first_pose);
-    const eval::Metrics scr_m = eval::computeMetrics(in.scr_trajectory, *in.gt, world);
+    eval::MetricsParams scr_world = world;  // the SCR stamps as --scr-max-dt pairs them
+    scr_world.time_association.max_time_difference_s = o.scr_max_dt_s;
+    const eval::Metrics scr_m = eval::computeMetrics(in.scr_trajectory, *in.gt, scr_world);
     const eval::Metrics fused_m = eval::computeMetrics(fused, *in.gt, world);
     json.add("slam", metricsJson(slam_m))
         .add("scr", metricsJson(scr_m))
@@ -300,6 +314,13 @@ void addFuseCommand(CLI::App& app) {
       "--no-gate", options->no_gate,
       "the paper's filters only: no Mahalanobis gate, segment filter or motion-consistency "
       "bypass");
+  cmd->add_option("--body-extrinsic", options->body_extrinsic,
+                  "T_bodySlam_bodyScr: pose of the SCR and ground-truth body in the SLAM body, "
+                  "'tx ty tz qx qy qz qw' or nclt-pin-slam; the SLAM poses (and loops) are "
+                  "moved to that body, so fused.tum is of it");
+  cmd->add_option("--scr-max-dt", options->scr_max_dt_s,
+                  "largest |t_SCR - t_SLAM| (s) that pairs an SCR pose with a frame (0.02)")
+      ->check(positiveFiniteNumber());
   cmd->add_option("--out", options->out, "output folder")->required();
   cmd->callback([options] { runFuse(*options); });
 }

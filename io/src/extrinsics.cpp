@@ -1,5 +1,9 @@
 #include "lcl/io/extrinsics.hpp"
 
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
 #include "lcl/core/exceptions.hpp"
 
 namespace lcl::io {
@@ -15,6 +19,41 @@ Trajectory applyBodyExtrinsic(const Trajectory& slam_body_trajectory,
   Trajectory out = slam_body_trajectory;
   for (StampedPose& pose : out) pose.T_world_body = pose.T_world_body * T_bodySlam_bodyScr;
   return out;
+}
+
+std::vector<LoopClosure> applyBodyExtrinsic(std::vector<LoopClosure> loops,
+                                            const SE3& T_bodySlam_bodyScr) {
+  const SE3& E = T_bodySlam_bodyScr;
+  const Matrix6 Ad_E = E.Adjoint();
+  for (LoopClosure& loop : loops) {
+    loop.T_i_j = E.inverse() * loop.T_i_j * E;
+    loop.information = Ad_E.transpose() * loop.information * Ad_E;
+  }
+  return loops;
+}
+
+SE3 parseBodyExtrinsic(const std::string& text) {
+  if (text == "nclt-pin-slam") return ncltBodyFromPinSlamBody().inverse();
+  const auto fail = [&](const std::string& problem) {
+    return InvalidArgument("body extrinsic '" + text + "': " + problem +
+                           " (expected 'tx ty tz qx qy qz qw' or nclt-pin-slam)");
+  };
+  std::istringstream in(text);
+  std::vector<double> v;
+  for (std::string token; in >> token;) {
+    char* end = nullptr;
+    const double x = std::strtod(token.c_str(), &end);
+    if (end != token.c_str() + token.size() || !std::isfinite(x)) {
+      throw fail("'" + token + "' is not a finite number");
+    }
+    v.push_back(x);
+  }
+  if (v.size() != 7) throw fail(std::to_string(v.size()) + " numbers");
+  const Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
+  if (!(std::abs(q.norm() - 1.0) <= 1e-2)) {
+    throw fail("quaternion norm " + numberForMessage(q.norm()) + " is not 1");
+  }
+  return SE3(SO3(q), Vector3(v[0], v[1], v[2]));
 }
 
 SE3 worldFromOdomByFirstPose(const SE3& T_world_first, const Trajectory& odom_trajectory) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -183,6 +184,61 @@ TEST(FuseCommand, RelativeErrorsOfATrajectoryShorterThan100mAreNull) {
   EXPECT_NE(metrics.find("\"rte_pct_100m\": null"), std::string::npos) << metrics;
   EXPECT_NE(metrics.find("\"rpe_100m_segments\": 0"), std::string::npos) << metrics;
   EXPECT_NE(r.run.out.find("n/a"), std::string::npos) << r.run.out;
+}
+
+/// The number after `key` in the object `object` of a metrics.json text (NaN if absent).
+double metricOf(const std::string& metrics, const std::string& object, const std::string& key) {
+  const std::size_t at = metrics.find("\"" + object + "\"");
+  const std::size_t key_at = metrics.find("\"" + key + "\": ", at);
+  if (at == std::string::npos || key_at == std::string::npos) return std::nan("");
+  return std::stod(metrics.substr(key_at + key.size() + 4));
+}
+
+// SCR and ground truth of another body (rotated by pi about x, 0.957 m above the SLAM body, as
+// PIN-SLAM's NCLT body is to NCLT's), on a drive along y: the extrinsic moves the SLAM poses
+// into that body. Without it the SLAM motion along y is read as a motion along -y.
+TEST(FuseCommand, ABodyExtrinsicMovesTheSlamPosesIntoTheScrBody) {
+  const TempDir dir;
+  std::ostringstream slam_body, other_body;
+  slam_body.precision(17);
+  other_body.precision(17);
+  for (int i = 0; i < 200; ++i) {
+    slam_body << 0.1 * i << " 0 " << i << " 0 0 0 0 1\n";
+    other_body << 0.1 * i << " 0 " << i << " 0.957 1 0 0 0\n";
+  }
+  const std::string slam = dir.write("slam.tum", slam_body.str());
+  const std::string scr = dir.write("scr.tum", other_body.str());
+  const std::vector<std::string> with_gt = {"--gt", scr, "--anchor", "gt-first"};
+  std::vector<std::string> with_extrinsic = with_gt;
+  with_extrinsic.insert(with_extrinsic.end(), {"--body-extrinsic", "0 0 0.957 1 0 0 0"});
+  const FuseRun moved = fuse(dir, slam, scr, with_extrinsic);
+  ASSERT_EQ(moved.run.exit_code, 0) << moved.run.err;
+  const std::string metrics = io::testing::readText(moved.out_dir + "/metrics.json");
+  EXPECT_LT(metricOf(metrics, "fused", "ate_m"), 1e-3) << metrics;
+  EXPECT_LT(metricOf(metrics, "slam", "ate_m"), 1e-6) << metrics;
+  const FuseRun unmoved = fuse(dir, slam, scr, with_gt);
+  ASSERT_EQ(unmoved.run.exit_code, 0) << unmoved.run.err;
+  EXPECT_GT(metricOf(io::testing::readText(unmoved.out_dir + "/metrics.json"), "slam", "ate_m"),
+            100.0);
+  const TempDir bad;
+  expectOneErrorLine(fuse(bad, slam, scr, {"--body-extrinsic", "0 0 1"}), "body extrinsic '0 0 1'",
+                     "3 numbers");
+}
+
+// SCR stamped 0.03 s after the SLAM frames: paired only with a wider --scr-max-dt.
+TEST(FuseCommand, ScrStampsOffsetBeyondTheToleranceNeedAWiderScrMaxDt) {
+  const TempDir dir;
+  const std::string slam = dir.write("slam.tum", straightTum());
+  const std::string scr = dir.write("scr.tum", straightTum(0.03));
+  expectOneErrorLine(fuse(dir, slam, scr), scr, "no SCR timestamp within 0.02 s");
+  const FuseRun wider = fuse(dir, slam, scr, {"--gt", slam, "--scr-max-dt", "0.04"});
+  ASSERT_EQ(wider.run.exit_code, 0) << wider.run.err;
+  EXPECT_LT(metricOf(io::testing::readText(wider.out_dir + "/metrics.json"), "fused", "ate_m"),
+            1e-3);
+  const FuseRun zero = fuse(dir, slam, scr, {"--scr-max-dt", "0"});
+  EXPECT_EQ(zero.run.exit_code, 2);
+  EXPECT_NE(zero.run.err.find("--scr-max-dt: must be a number > 0, got '0'"), std::string::npos)
+      << zero.run.err;
 }
 
 // SCR on part of the run, and SCR timestamps given twice: both said, the run goes on.

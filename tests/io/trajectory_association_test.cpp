@@ -82,6 +82,50 @@ TEST(Extrinsics, PinSlamNcltBodyIsXMinusYMinusZPlusOffset) {
   EXPECT_TRUE(p_pin.isApprox(Vector3(1.0, -2.0, -3.0 + 0.957), 1e-12)) << p_pin.transpose();
 }
 
+// A loop between SLAM body poses, moved to the SCR body: consistent with the moved poses, and
+// every perturbation of it has the same whitened error as before.
+TEST(Extrinsics, ALoopMovedToTheScrBodyKeepsItsPosesAndItsWhitenedError) {
+  const SE3 E(SO3::Exp(Vector3(0.4, -1.1, 2.0)), Vector3(0.3, -0.2, 0.957));
+  const SE3 T_world_i = samplePose(3), T_world_j = samplePose(4);
+  LoopClosure loop;
+  loop.i = 1;
+  loop.j = 7;
+  loop.T_i_j = T_world_i.between(T_world_j);
+  Matrix6 A = Matrix6::Random();
+  loop.information = A * A.transpose() + Matrix6::Identity();
+  const LoopClosure moved = applyBodyExtrinsic(std::vector<LoopClosure>{loop}, E).at(0);
+  EXPECT_EQ(moved.j, 7u);
+  EXPECT_TRUE(moved.T_i_j.isApprox((T_world_i * E).between(T_world_j * E), 1e-12));
+  const Vector6 xi = (Vector6() << 0.01, -0.02, 0.03, 0.1, 0.2, -0.3).finished();
+  // The SLAM-body error xi is the SCR-body error Ad_E^-1 xi of the same perturbed pose.
+  const SE3 T_perturbed = E.inverse() * (loop.T_i_j * SE3::Exp(xi)) * E;
+  const Vector6 xi_moved = moved.T_i_j.between(T_perturbed).Log();
+  EXPECT_TRUE(xi_moved.isApprox(E.inverse().Adjoint() * xi, 1e-9));
+  EXPECT_NEAR(xi_moved.dot(moved.information * xi_moved), xi.dot(loop.information * xi), 1e-9);
+}
+
+TEST(Extrinsics, ParsesABodyExtrinsicOrItsName) {
+  const SE3 E = parseBodyExtrinsic("0.1 -0.2 0.957 0 0 0.7071 0.7071");
+  EXPECT_TRUE(E.translation().isApprox(Vector3(0.1, -0.2, 0.957)));
+  EXPECT_NEAR(E.rotation().angle(), kPi / 2, 1e-4);
+  EXPECT_TRUE(parseBodyExtrinsic("nclt-pin-slam").isApprox(ncltBodyFromPinSlamBody().inverse()));
+  const auto message = [](const std::string& text) {
+    try {
+      parseBodyExtrinsic(text);
+    } catch (const InvalidArgument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message("1 2 3").find("body extrinsic '1 2 3': 3 numbers (expected 'tx ty tz qx qy "
+                                  "qz qw' or nclt-pin-slam)"),
+            std::string::npos);
+  EXPECT_NE(message("0 0 0 0 0 0 x").find("'x' is not a finite number"), std::string::npos);
+  EXPECT_NE(message("0 0 0 0 0 0 nan").find("'nan' is not a finite number"), std::string::npos);
+  EXPECT_NE(message("0 0 0 0 0 0 2").find("quaternion norm 2 is not 1"), std::string::npos);
+  EXPECT_NE(message("pin-slam").find("'pin-slam' is not a finite number"), std::string::npos);
+}
+
 TEST(LoopClosures, ReadsEdgesAndPermutesInformation) {
   // Information diagonal in g2o order [tx ty tz rx ry rz] = [1 2 3 10 20 30], plus one
   // translation-rotation coupling (tx, rx) = 0.5.

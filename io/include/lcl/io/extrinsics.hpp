@@ -5,7 +5,11 @@
 /// identity) and its own body frame; an SCR localizer in the map's world frame and its body
 /// frame. Nothing here is applied implicitly; callers say which transform they mean.
 
+#include <string>
+#include <vector>
+
 #include "lcl/core/se3.hpp"
+#include "lcl/io/loops.hpp"
 #include "lcl/io/trajectory.hpp"
 
 namespace lcl::io {
@@ -18,6 +22,18 @@ Trajectory applyWorldFromOdom(const SE3& T_world_odom, const Trajectory& odom_tr
 /// trajectory of the SLAM body frame as poses of the SCR body frame.
 Trajectory applyBodyExtrinsic(const Trajectory& slam_body_trajectory,
                               const SE3& T_bodySlam_bodyScr);
+
+/// The same for loop closures measured between SLAM body poses: between the SCR body poses
+/// the measurement is `E^-1 T_i_j E` (E = T_bodySlam_bodyScr), and its information over the new
+/// tangent is `Ad_E^T Λ Ad_E`, so that every loop's whitened error is unchanged.
+std::vector<LoopClosure> applyBodyExtrinsic(std::vector<LoopClosure> loops,
+                                            const SE3& T_bodySlam_bodyScr);
+
+/// `T_bodySlam_bodyScr` as a command line gives it: `"tx ty tz qx qy qz qw"` (TUM order; the
+/// quaternion within 1e-2 of unit norm, normalized) or the name `nclt-pin-slam`, PIN-SLAM's
+/// NCLT body as the SLAM body and NCLT's as the SCR and ground-truth body (the inverse of
+/// ncltBodyFromPinSlamBody()). Throws InvalidArgument quoting the text and the problem.
+SE3 parseBodyExtrinsic(const std::string& text);
 
 /// `T_world_odom` that maps the first pose of `odom_trajectory` onto `T_world_first`
 /// (`T_world_first * T_odom_first^-1`). Throws InvalidArgument if the trajectory is empty.
