@@ -77,6 +77,28 @@ io::Trajectory readGroundTruth(const FuseOptions& o, const io::Trajectory& slam)
   return gt.poses;
 }
 
+/// SCR stamped on another time base than the SLAM frames pairs only here and there (and then
+/// with the wrong frames): fewer than half of the SCR poses inside the SLAM time span paired.
+/// An error when the SLAM times are made up (KITTI without --slam-times), a note otherwise.
+void checkTimeBases(const FuseOptions& o, const FuseInputs& in,
+                    const std::vector<io::ScrObservation>& scr, bool slam_has_real_times) {
+  std::size_t inside = 0;
+  for (const io::ScrObservation& pose : scr) {
+    inside += pose.t >= in.slam.front().t && pose.t <= in.slam.back().t ? 1 : 0;
+  }
+  std::size_t paired = 0;
+  for (const auto& measurement : in.scr_by_frame) paired += measurement ? 1 : 0;
+  if (2 * paired >= inside) return;
+  const std::string what = o.scr + ": only " + std::to_string(paired) + " of the " +
+                           std::to_string(inside) + " SCR poses within the SLAM time span pair " +
+                           "with a frame of " + o.slam;
+  if (!slam_has_real_times) {
+    throw InvalidArgument(what + ", whose KITTI poses are taken at i * 0.1 s: give their times " +
+                          "with --slam-times");
+  }
+  std::fprintf(stderr, "lcl fuse: %s: are they stamped on the same time base?\n", what.c_str());
+}
+
 FuseInputs readInputs(const FuseOptions& o) {
   FuseInputs in;
   const LoadedTrajectory slam = loadTrajectory(o.slam, "auto", o.slam_times, "--slam-times");
@@ -87,17 +109,18 @@ FuseInputs readInputs(const FuseOptions& o) {
     T_bodySlam_bodyScr = io::parseBodyExtrinsic(o.body_extrinsic);
     in.slam = io::applyBodyExtrinsic(in.slam, *T_bodySlam_bodyScr);
   }
+  const std::vector<io::ScrObservation> scr = io::readScrPoses(o.scr);
+  in.scr_trajectory = io::toTrajectory(scr);
+  io::AssociationParams association;
+  association.max_time_difference_s = o.scr_max_dt_s;
+  in.scr_by_frame = frontends::scrByFrame(in.slam, scr, association, o.scr);
+  checkTimeBases(o, in, scr, slam.has_real_times);
   if (!slam.has_real_times) {
     std::fprintf(stderr,
                  "lcl fuse: %s: KITTI poses without times; frame i is taken at i * 0.1 s for "
                  "the SCR association (--slam-times gives the real ones)\n",
                  o.slam.c_str());
   }
-  const std::vector<io::ScrObservation> scr = io::readScrPoses(o.scr);
-  in.scr_trajectory = io::toTrajectory(scr);
-  io::AssociationParams association;
-  association.max_time_difference_s = o.scr_max_dt_s;
-  in.scr_by_frame = frontends::scrByFrame(in.slam, scr, association, o.scr);
   std::size_t repeated = 0;
   for (std::size_t k = 1; k < scr.size(); ++k) repeated += scr[k].t == scr[k - 1].t ? 1 : 0;
   if (repeated > 0) {

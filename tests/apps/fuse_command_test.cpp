@@ -225,6 +225,26 @@ TEST(FuseCommand, ABodyExtrinsicMovesTheSlamPosesIntoTheScrBody) {
                      "3 numbers");
 }
 
+// SCR stamped at KITTI's real frame period (0.1036 s) against frames taken at i * 0.1 s: the
+// stamps drift apart and most SCR poses would pair with no frame, or with the wrong one.
+TEST(FuseCommand, ScrOnAnotherTimeBaseIsAnErrorOrANote) {
+  const TempDir dir;
+  std::ostringstream kitti_times;
+  kitti_times.precision(17);
+  for (int i = 0; i < 200; ++i) kitti_times << 0.1036 * i << ' ' << i << " 0 0 0 0 0 1\n";
+  const std::string scr = dir.write("scr.tum", kitti_times.str());
+  const std::string kitti = dir.write("slam.kitti", straightKitti(200));
+  expectOneErrorLine(fuse(dir, kitti, scr), scr,
+                     "SCR poses within the SLAM time span pair with a frame of " + kitti +
+                         ", whose KITTI poses are taken at i * 0.1 s: give their times with "
+                         "--slam-times");
+  const TempDir other;
+  const FuseRun noted = fuse(other, other.write("slam.tum", straightTum()), scr);
+  ASSERT_EQ(noted.run.exit_code, 0) << noted.run.err;
+  EXPECT_NE(noted.run.err.find("are they stamped on the same time base?"), std::string::npos)
+      << noted.run.err;
+}
+
 // SCR stamped 0.03 s after the SLAM frames: paired only with a wider --scr-max-dt.
 TEST(FuseCommand, ScrStampsOffsetBeyondTheToleranceNeedAWiderScrMaxDt) {
   const TempDir dir;
