@@ -78,8 +78,9 @@ io::Trajectory readGroundTruth(const FuseOptions& o, const io::Trajectory& slam)
 }
 
 /// SCR stamped on another time base than the SLAM frames pairs only here and there (and then
-/// with the wrong frames): fewer than half of the SCR poses inside the SLAM time span paired.
-/// An error when the SLAM times are made up (KITTI without --slam-times), a note otherwise.
+/// with the wrong frames): fewer frames paired than half of the SCR poses inside the SLAM time
+/// span, or than half of the frames when SCR runs at a higher rate. An error when the SLAM
+/// times are made up (KITTI without --slam-times), a note otherwise.
 void checkTimeBases(const FuseOptions& o, const FuseInputs& in,
                     const std::vector<io::ScrObservation>& scr, bool slam_has_real_times) {
   std::size_t inside = 0;
@@ -88,7 +89,7 @@ void checkTimeBases(const FuseOptions& o, const FuseInputs& in,
   }
   std::size_t paired = 0;
   for (const auto& measurement : in.scr_by_frame) paired += measurement ? 1 : 0;
-  if (2 * paired >= inside) return;
+  if (2 * paired >= std::min(inside, in.slam.size())) return;
   const std::string what = o.scr + ": only " + std::to_string(paired) + " of the " +
                            std::to_string(inside) + " SCR poses within the SLAM time span pair " +
                            "with a frame of " + o.slam;

@@ -243,6 +243,15 @@ TEST(FuseCommand, ScrOnAnotherTimeBaseIsAnErrorOrANote) {
   ASSERT_EQ(noted.run.exit_code, 0) << noted.run.err;
   EXPECT_NE(noted.run.err.find("are they stamped on the same time base?"), std::string::npos)
       << noted.run.err;
+  // SCR at three times the LiDAR rate: every frame pairs, a third of the SCR poses do.
+  std::ostringstream fast;
+  fast.precision(17);
+  for (int i = 0; i < 600; ++i) fast << i / 30.0 << ' ' << i / 3.0 << " 0 0 0 0 0 1\n";
+  const TempDir third;
+  const FuseRun faster =
+      fuse(third, third.write("slam.tum", straightTum()), third.write("scr30hz.tum", fast.str()));
+  ASSERT_EQ(faster.run.exit_code, 0) << faster.run.err;
+  EXPECT_EQ(faster.run.err.find("time base"), std::string::npos) << faster.run.err;
 }
 
 // SCR stamped 0.03 s after the SLAM frames: paired only with a wider --scr-max-dt.
