@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -53,6 +54,13 @@ double niceLength(double span_m) {
   return power;
 }
 
+// Big dots shrink when there are many (a dense run marks most frames), so the lines under them
+// stay visible.
+int dotRadius(const Layer& layer) {
+  if (layer.style == Style::kDots) return 2;
+  return layer.points->size() > 300 ? 2 : 6;
+}
+
 void drawLayer(cv::Mat& image, const Viewport& view, const Layer& layer) {
   const std::vector<Vector3>& points = *layer.points;
   if (layer.style == Style::kLine) {
@@ -62,7 +70,7 @@ void drawLayer(cv::Mat& image, const Viewport& view, const Layer& layer) {
     cv::polylines(image, polyline, false, layer.color, 2, cv::LINE_AA);
     return;
   }
-  const int radius = layer.style == Style::kBigDots ? 6 : 2;
+  const int radius = dotRadius(layer);
   for (const Vector3& p : points) {
     cv::circle(image, view.toPixel(p), radius, layer.color, cv::FILLED, cv::LINE_AA);
   }
@@ -96,9 +104,36 @@ void drawGridAndScaleBar(cv::Mat& image, const Viewport& view, double grid_m,
               cv::LINE_AA);
 }
 
-void drawLegend(cv::Mat& image, const std::vector<Layer>& layers, const PlotOptions& options) {
-  const int row_px = 28, width = 230;
-  const int x = options.width_px - kMarginRight - width - 10, y = kMarginTop + 10;
+constexpr int kLegendRowPx = 28, kLegendWidthPx = 250;
+
+// The corner of the plot area (top right, top left, bottom right, bottom left) where the legend
+// covers the fewest drawn points.
+cv::Point legendCorner(const Viewport& view, const std::vector<Layer>& layers,
+                       const PlotOptions& options) {
+  const int height = kLegendRowPx * static_cast<int>(layers.size()) + 12;
+  const int right = options.width_px - kMarginRight - kLegendWidthPx - 10;
+  const int left = view.left + 10, top = kMarginTop + 10, bottom = view.bottom - height - 10;
+  const std::array<cv::Point, 4> corners = {cv::Point(right, top), cv::Point(left, top),
+                                            cv::Point(right, bottom), cv::Point(left, bottom)};
+  cv::Point best = corners[0];
+  std::size_t fewest = SIZE_MAX;
+  for (const cv::Point& corner : corners) {
+    const cv::Rect box(corner.x, corner.y, kLegendWidthPx, height);
+    std::size_t covered = 0;
+    for (const Layer& layer : layers) {
+      for (const Vector3& p : *layer.points) covered += box.contains(view.toPixel(p)) ? 1 : 0;
+    }
+    if (covered < fewest) {
+      fewest = covered;
+      best = corner;
+    }
+  }
+  return best;
+}
+
+void drawLegend(cv::Mat& image, const std::vector<Layer>& layers, cv::Point corner) {
+  const int row_px = kLegendRowPx, width = kLegendWidthPx;
+  const int x = corner.x, y = corner.y;
   const int height = row_px * static_cast<int>(layers.size()) + 12;
   cv::rectangle(image, {x, y}, {x + width, y + height}, kWhite, cv::FILLED);
   cv::rectangle(image, {x, y}, {x + width, y + height}, kBlack, 1);
@@ -107,7 +142,7 @@ void drawLegend(cv::Mat& image, const std::vector<Layer>& layers, const PlotOpti
     if (layers[k].style == Style::kLine) {
       cv::line(image, {x + 12, cy}, {x + 52, cy}, layers[k].color, 3, cv::LINE_AA);
     } else {
-      cv::circle(image, {x + 32, cy}, layers[k].style == Style::kBigDots ? 6 : 3, layers[k].color,
+      cv::circle(image, {x + 32, cy}, std::max(3, dotRadius(layers[k])), layers[k].color,
                  cv::FILLED, cv::LINE_AA);
     }
     cv::putText(image, layers[k].label, {x + 64, cy + 6}, cv::FONT_HERSHEY_SIMPLEX, 0.6, kBlack, 1,
@@ -181,8 +216,13 @@ void writeTopViewPlot(const std::string& path, const PlotLayers& layers,
 
   cv::Mat image(options.height_px, options.width_px, CV_8UC3, kWhite);
   drawGridAndScaleBar(image, view, niceLength(std::max(span_u, span_v)), options);
-  for (const Layer& layer : drawn) drawLayer(image, view, layer);
-  drawLegend(image, drawn, options);
+  // The SCR dots under the lines, the marked frames over them.
+  for (const Style style : {Style::kDots, Style::kLine, Style::kBigDots}) {
+    for (const Layer& layer : drawn) {
+      if (layer.style == style) drawLayer(image, view, layer);
+    }
+  }
+  drawLegend(image, drawn, legendCorner(view, drawn, options));
   if (!options.title.empty()) {
     cv::putText(image, options.title, {kMarginLeft, 38}, cv::FONT_HERSHEY_SIMPLEX, 0.9, kBlack, 2,
                 cv::LINE_AA);

@@ -47,6 +47,30 @@ TEST(TopViewPlot, WritesDecodablePngOfTheRequestedSize) {
   EXPECT_GT(red, 50);
 }
 
+// A drive along the top edge of the plot and down its right edge: the legend goes to the free
+// bottom-left corner, not over the line at the top right.
+TEST(TopViewPlot, TheLegendTakesACornerFreeOfTheTrajectory) {
+  PlotLayers layers;
+  for (int k = 0; k <= 500; ++k) layers.fused.emplace_back(k, 0.0, 400.0);
+  for (int k = 0; k <= 400; ++k) layers.fused.emplace_back(500.0, 0.0, 400.0 - k);
+  const std::string path = ::testing::TempDir() + "lcl_plot_corner.png";
+  writeTopViewPlot(path, layers);
+  const cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
+  ASSERT_FALSE(image.empty());
+  const auto fused_pixels_in = [&](const cv::Rect& box) {
+    int n = 0;
+    for (int r = box.y; r < box.y + box.height; ++r) {
+      for (int c = box.x; c < box.x + box.width; ++c) {
+        const cv::Vec3b px = image.at<cv::Vec3b>(r, c);
+        if (px[0] > 150 && px[1] < 130 && px[2] < 80) ++n;  // the fused blue (BGR 200, 90, 20)
+      }
+    }
+    return n;
+  };
+  // Where a one-row legend sat, at the top right of the 1200 px wide plot, right of its sample.
+  EXPECT_GT(fused_pixels_in(cv::Rect(1200 - 30 - 230 - 10 + 70, 70, 160, 40)), 200);
+}
+
 TEST(TopViewPlot, RejectsEmptyLayersAndBadOptions) {
   const std::string path = ::testing::TempDir() + "lcl_plot_empty.png";
   EXPECT_THROW(writeTopViewPlot(path, PlotLayers{}), InvalidArgument);
