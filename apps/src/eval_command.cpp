@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "lcl/eval/metrics.hpp"
+#include "lcl/io/extrinsics.hpp"
 #include "lcl/io/trajectory.hpp"
 #include "trajectory_input.hpp"
 
@@ -27,12 +28,17 @@ struct EvalOptions {
   std::string alignment = "none";
   std::string association;  // empty: by time unless a KITTI file has no times
   double max_time_difference_s = 0.02;
+  std::string body_extrinsic;  // empty: the estimate and the ground truth are of one body
   std::string json;
 };
 
 void run(const EvalOptions& options) {
-  const LoadedTrajectory estimate = loadTrajectory(options.estimate, options.estimate_format,
-                                                   options.estimate_times, "--est-times");
+  LoadedTrajectory estimate = loadTrajectory(options.estimate, options.estimate_format,
+                                             options.estimate_times, "--est-times");
+  if (!options.body_extrinsic.empty()) {
+    estimate.poses =
+        io::applyBodyExtrinsic(estimate.poses, io::parseBodyExtrinsic(options.body_extrinsic));
+  }
   const LoadedTrajectory ground_truth = loadTrajectory(
       options.ground_truth, options.ground_truth_format, options.ground_truth_times, "--gt-times");
 
@@ -76,6 +82,9 @@ void addEvalCommand(CLI::App& app) {
       ->check(CLI::IsMember({"time", "index"}));
   cmd->add_option("--max-dt", options->max_time_difference_s,
                   "largest time difference of a pair (s, default 0.02)");
+  cmd->add_option("--body-extrinsic", options->body_extrinsic,
+                  "pose of the ground truth's body in the estimate's body, 'tx ty tz qx qy qz "
+                  "qw' or nclt-pin-slam: the estimate is moved into the ground truth's body");
   cmd->add_option("--json", options->json, "also write the metrics to this JSON file");
   cmd->callback([options] { run(*options); });
 }

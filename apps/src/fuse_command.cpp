@@ -77,27 +77,43 @@ io::Trajectory readGroundTruth(const FuseOptions& o, const io::Trajectory& slam)
   return gt.poses;
 }
 
-/// SCR stamped on another time base than the SLAM frames pairs only here and there (and then
-/// with the wrong frames): fewer frames paired than half of the SCR poses inside the SLAM time
-/// span, or than half of the frames when SCR runs at a higher rate. An error when the SLAM
-/// times are made up (KITTI without --slam-times), a note otherwise.
+/// SCR stamped on another time base than the SLAM frames pairs only here and there, and then
+/// with the wrong frames: fewer than half of the frames inside the SCR time span have an SCR
+/// pose (not so when SCR runs at the LiDAR's rate or faster) and fewer than half of the SCR
+/// poses inside the SLAM time span have a frame within the tolerance (not so when SCR runs
+/// slower on the same clock). An error when the SLAM times are made up (KITTI without
+/// --slam-times), a note otherwise.
 void checkTimeBases(const FuseOptions& o, const FuseInputs& in,
                     const std::vector<io::ScrObservation>& scr, bool slam_has_real_times) {
-  std::size_t inside = 0;
-  for (const io::ScrObservation& pose : scr) {
-    inside += pose.t >= in.slam.front().t && pose.t <= in.slam.back().t ? 1 : 0;
+  const std::vector<double> frame_times = io::timesOf(in.slam);
+  std::size_t frames_inside = 0, frames_paired = 0;
+  for (std::size_t i = 0; i < frame_times.size(); ++i) {
+    if (frame_times[i] < scr.front().t || frame_times[i] > scr.back().t) continue;
+    ++frames_inside;
+    frames_paired += in.scr_by_frame[i] ? 1 : 0;
   }
-  std::size_t paired = 0;
-  for (const auto& measurement : in.scr_by_frame) paired += measurement ? 1 : 0;
-  if (2 * paired >= std::min(inside, in.slam.size())) return;
-  const std::string what = o.scr + ": only " + std::to_string(paired) + " of the " +
-                           std::to_string(inside) + " SCR poses within the SLAM time span pair " +
-                           "with a frame of " + o.slam;
+  std::size_t poses_inside = 0, poses_near_a_frame = 0;
+  for (const io::ScrObservation& pose : scr) {
+    if (pose.t < frame_times.front() || pose.t > frame_times.back()) continue;
+    ++poses_inside;
+    const auto next = std::lower_bound(frame_times.begin(), frame_times.end(), pose.t);
+    double nearest = *next - pose.t;
+    if (next != frame_times.begin()) nearest = std::min(nearest, pose.t - *(next - 1));
+    poses_near_a_frame += nearest <= o.scr_max_dt_s ? 1 : 0;
+  }
+  if (2 * frames_paired >= frames_inside || 2 * poses_near_a_frame >= poses_inside) return;
+  const std::string what = o.scr + ": only " + std::to_string(poses_near_a_frame) + " of the " +
+                           std::to_string(poses_inside) + " SCR poses within the time span of " +
+                           o.slam + " lie within " + numberForMessage(o.scr_max_dt_s) +
+                           " s of one of its frames";
   if (!slam_has_real_times) {
     throw InvalidArgument(what + ", whose KITTI poses are taken at i * 0.1 s: give their times " +
                           "with --slam-times");
   }
-  std::fprintf(stderr, "lcl fuse: %s: are they stamped on the same time base?\n", what.c_str());
+  std::fprintf(stderr,
+               "lcl fuse: %s: are they stamped on the same time base? (--scr-max-dt widens the "
+               "pairing)\n",
+               what.c_str());
 }
 
 FuseInputs readInputs(const FuseOptions& o) {

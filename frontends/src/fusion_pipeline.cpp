@@ -204,11 +204,11 @@ struct FusionPipeline::Impl final : FrameAccess {
       anchor_samples.clear();
     }
     // A sample is due every sample_spacing_frames; it is the first frame from there with an
-    // SCR pose (SCR files often skip frames).
-    if (i % static_cast<std::size_t>(params.anchor.sample_spacing_frames) == 0) {
-      anchor_sample_due = true;
-    }
+    // SCR pose (SCR files often skip frames), at least half that many frames after the last one.
+    const auto spacing = static_cast<std::size_t>(params.anchor.sample_spacing_frames);
+    if (i % spacing == 0) anchor_sample_due = true;
     if (!anchor_sample_due) return;
+    if (!anchor_samples.empty() && 2 * (i - anchor_samples.back().frame) < spacing) return;
     const std::optional<ScrMeasurement>& m = scr(i);
     if (!m) return;
     anchor_sample_due = false;

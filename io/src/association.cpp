@@ -28,7 +28,12 @@ std::size_t nearestIndex(const std::vector<double>& times, double t) {
   if (it == times.begin()) return 0;
   if (it == times.end()) return times.size() - 1;
   const std::size_t hi = static_cast<std::size_t>(it - times.begin());
-  return (t - times[hi - 1] <= times[hi] - t) ? hi - 1 : hi;
+  if (t - times[hi - 1] > times[hi] - t) return hi;
+  // The first of a repeated time, as from above (lower_bound).
+  return static_cast<std::size_t>(std::lower_bound(times.begin(),
+                                                   times.begin() + static_cast<std::ptrdiff_t>(hi),
+                                                   times[hi - 1]) -
+                                  times.begin());
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "lcl/eval/metrics.hpp"
+#include "lcl/io/extrinsics.hpp"
 #include "lcl/io/trajectory.hpp"
 #include "run_cli.hpp"
 
@@ -51,6 +52,43 @@ TEST(EvalCommand, PrintsAndWritesTheMetricsOfTheLibrary) {
                       printed(t.z()) + "]"),
             std::string::npos)
       << text;
+}
+
+// The demo's ground truth as poses of PIN-SLAM's NCLT body: the extrinsic brings them back.
+TEST(EvalCommand, ABodyExtrinsicMovesTheEstimateIntoTheGroundTruthBody) {
+  const TempDir dir;
+  io::Trajectory other_body = io::readTrajectory(kDemo + "gt.tum");
+  const SE3 T_ncltBody_pinBody = io::ncltBodyFromPinSlamBody();
+  for (io::StampedPose& pose : other_body)
+    pose.T_world_body = pose.T_world_body * T_ncltBody_pinBody;
+  const std::string est = dir.file("pin_body.tum");
+  io::writeTrajectory(est, other_body, io::TrajectoryFormat::kTum);
+  const testing::CliRun moved = runLcl(
+      dir, {"eval", "--est", est, "--gt", kDemo + "gt.tum", "--body-extrinsic", "nclt-pin-slam"});
+  ASSERT_EQ(moved.exit_code, 0) << moved.err;
+  EXPECT_NE(moved.out.find("ATE (m):   mean 0.000  median 0.000  rmse 0.000  max 0.000"),
+            std::string::npos)
+      << moved.out;
+  const testing::CliRun unmoved = runLcl(dir, {"eval", "--est", est, "--gt", kDemo + "gt.tum"});
+  ASSERT_EQ(unmoved.exit_code, 0) << unmoved.err;
+  EXPECT_EQ(unmoved.out.find("ATE (m):   mean 0.000  median 0.000  rmse 0.000  max 0.000"),
+            std::string::npos)
+      << unmoved.out;
+  // An extrinsic that is not its own inverse (45 deg of yaw and an offset): T_bodyEst_bodyGt.
+  const std::string text = "0.3 -0.2 0.5 0 0 0.38268343236508978 0.92387953251128674";
+  const SE3 T_bodyEst_bodyGt = io::parseBodyExtrinsic(text);
+  io::Trajectory est_body = io::readTrajectory(kDemo + "gt.tum");
+  for (io::StampedPose& pose : est_body) {
+    pose.T_world_body = pose.T_world_body * T_bodyEst_bodyGt.inverse();
+  }
+  const std::string est2 = dir.file("est_body.tum");
+  io::writeTrajectory(est2, est_body, io::TrajectoryFormat::kTum);
+  const testing::CliRun custom =
+      runLcl(dir, {"eval", "--est", est2, "--gt", kDemo + "gt.tum", "--body-extrinsic", text});
+  ASSERT_EQ(custom.exit_code, 0) << custom.err;
+  EXPECT_NE(custom.out.find("ATE (m):   mean 0.000  median 0.000  rmse 0.000  max 0.000"),
+            std::string::npos)
+      << custom.out;
 }
 
 TEST(EvalCommand, BadInputGivesOneLineAndNoJson) {

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "lcl/io/extrinsics.hpp"
+#include "lcl/io/trajectory.hpp"
 #include "run_cli.hpp"
 
 namespace lcl::apps {
@@ -186,6 +188,12 @@ TEST(FuseCommand, RelativeErrorsOfATrajectoryShorterThan100mAreNull) {
   EXPECT_NE(r.run.out.find("n/a"), std::string::npos) << r.run.out;
 }
 
+/// The number after the first `key` of a metrics.json text (NaN if absent).
+double topLevelNumber(const std::string& metrics, const std::string& key) {
+  const std::size_t at = metrics.find("\"" + key + "\": ");
+  return at == std::string::npos ? std::nan("") : std::stod(metrics.substr(at + key.size() + 4));
+}
+
 /// The number after `key` in the object `object` of a metrics.json text (NaN if absent).
 double metricOf(const std::string& metrics, const std::string& object, const std::string& key) {
   const std::size_t at = metrics.find("\"" + object + "\"");
@@ -220,6 +228,19 @@ TEST(FuseCommand, ABodyExtrinsicMovesTheSlamPosesIntoTheScrBody) {
   ASSERT_EQ(unmoved.run.exit_code, 0) << unmoved.run.err;
   EXPECT_GT(metricOf(io::testing::readText(unmoved.out_dir + "/metrics.json"), "slam", "ate_m"),
             100.0);
+  // An extrinsic that is not its own inverse: SCR poses T_world_bodySlam * T_bodySlam_bodyScr.
+  const std::string text = "0.3 -0.2 0.5 0 0 0.38268343236508978 0.92387953251128674";
+  io::Trajectory scr_body = io::readTrajectory(slam);
+  for (io::StampedPose& pose : scr_body) {
+    pose.T_world_body = pose.T_world_body * io::parseBodyExtrinsic(text);
+  }
+  const std::string scr45 = dir.file("scr45.tum");
+  io::writeTrajectory(scr45, scr_body, io::TrajectoryFormat::kTum);
+  const FuseRun yawed =
+      fuse(dir, slam, scr45, {"--gt", scr45, "--anchor", "gt-first", "--body-extrinsic", text});
+  ASSERT_EQ(yawed.run.exit_code, 0) << yawed.run.err;
+  EXPECT_LT(metricOf(io::testing::readText(yawed.out_dir + "/metrics.json"), "fused", "ate_m"),
+            1e-3);
   const TempDir bad;
   expectOneErrorLine(fuse(bad, slam, scr, {"--body-extrinsic", "0 0 1"}), "body extrinsic '0 0 1'",
                      "3 numbers");
@@ -235,23 +256,34 @@ TEST(FuseCommand, ScrOnAnotherTimeBaseIsAnErrorOrANote) {
   const std::string scr = dir.write("scr.tum", kitti_times.str());
   const std::string kitti = dir.write("slam.kitti", straightKitti(200));
   expectOneErrorLine(fuse(dir, kitti, scr), scr,
-                     "SCR poses within the SLAM time span pair with a frame of " + kitti +
-                         ", whose KITTI poses are taken at i * 0.1 s: give their times with "
-                         "--slam-times");
+                     "SCR poses within the time span of " + kitti +
+                         " lie within 0.02 s of one of its frames, whose KITTI poses are taken at "
+                         "i * 0.1 s: give their times with --slam-times");
   const TempDir other;
-  const FuseRun noted = fuse(other, other.write("slam.tum", straightTum()), scr);
+  const std::string slam = other.write("slam.tum", straightTum(0.0, 400));
+  const FuseRun noted = fuse(other, slam, scr);
   ASSERT_EQ(noted.run.exit_code, 0) << noted.run.err;
-  EXPECT_NE(noted.run.err.find("are they stamped on the same time base?"), std::string::npos)
+  EXPECT_NE(noted.run.err.find("are they stamped on the same time base? (--scr-max-dt widens the "
+                               "pairing)"),
+            std::string::npos)
       << noted.run.err;
-  // SCR at three times the LiDAR rate: every frame pairs, a third of the SCR poses do.
-  std::ostringstream fast;
-  fast.precision(17);
-  for (int i = 0; i < 600; ++i) fast << i / 30.0 << ' ' << i / 3.0 << " 0 0 0 0 0 1\n";
-  const TempDir third;
-  const FuseRun faster =
-      fuse(third, third.write("slam.tum", straightTum()), third.write("scr30hz.tum", fast.str()));
-  ASSERT_EQ(faster.run.exit_code, 0) << faster.run.err;
-  EXPECT_EQ(faster.run.err.find("time base"), std::string::npos) << faster.run.err;
+  // Same clock, other rates: SCR at 30 Hz over the first 10 s of 40, and at 2.5 Hz (every
+  // fourth frame). Either every frame inside the SCR's span pairs, or every SCR pose does.
+  const auto quiet = [&](const std::string& name, double period_s, int count) {
+    std::ostringstream text;
+    text.precision(17);
+    for (int i = 0; i < count; ++i) {
+      text << period_s * i << ' ' << 10 * period_s * i << " 0 0 0 0 0 1\n";
+    }
+    const TempDir run_dir;
+    const std::string slam_400 = run_dir.write("slam.tum", straightTum(0.0, 400));
+    const FuseRun run = fuse(run_dir, slam_400, run_dir.write(name, text.str()),
+                             {"--gt", slam_400, "--anchor", "gt-first"});
+    ASSERT_EQ(run.run.exit_code, 0) << run.run.err;
+    EXPECT_EQ(run.run.err.find("time base"), std::string::npos) << name << ": " << run.run.err;
+  };
+  quiet("scr30hz.tum", 1.0 / 30.0, 300);
+  quiet("scr2.5hz.tum", 0.4, 100);
 }
 
 // SCR stamped 0.03 s after the SLAM frames: paired only with a wider --scr-max-dt.
@@ -304,9 +336,24 @@ TEST(FuseCommand, CountsTheScrQueriesWithoutAPose) {
   const FuseRun r = fuse(dir, dir.write("slam.tum", straightTum(0.0, 400)),
                          dir.write("odd.tum", odd_frames), {"--strategy", "interval"});
   ASSERT_EQ(r.run.exit_code, 0) << r.run.err;
-  EXPECT_NE(r.run.out.find(" without a pose), priors "), std::string::npos) << r.run.out;
-  EXPECT_NE(io::testing::readText(r.out_dir + "/metrics.json").find("\"scr_queries_without_pose\""),
-            std::string::npos);
+  const std::string metrics = io::testing::readText(r.out_dir + "/metrics.json");
+  const double without = topLevelNumber(metrics, "scr_queries_without_pose");
+  EXPECT_GT(without, 0.0) << metrics;
+  EXPECT_LT(without, topLevelNumber(metrics, "scr_queries")) << metrics;
+  EXPECT_NE(r.run.out.find("; " + std::to_string(static_cast<int>(without)) +
+                           " without a pose), priors "),
+            std::string::npos)
+      << r.run.out;
+  // Every frame with a pose: none without, and the line does not mention it.
+  const TempDir full;
+  const FuseRun all =
+      fuse(full, full.write("slam.tum", straightTum(0.0, 400)),
+           full.write("scr.tum", straightTum(0.0, 400)), {"--strategy", "interval"});
+  ASSERT_EQ(all.run.exit_code, 0) << all.run.err;
+  EXPECT_EQ(topLevelNumber(io::testing::readText(all.out_dir + "/metrics.json"),
+                           "scr_queries_without_pose"),
+            0.0);
+  EXPECT_EQ(all.run.out.find("without a pose"), std::string::npos) << all.run.out;
 }
 
 TEST(FuseCommand, AConfigurationThatIsADirectoryIsAnError) {

@@ -43,6 +43,14 @@ TEST(AssociateByTime, KeepsOnlyTheNearestWhenSeveralPickOneAndStaysMonotone) {
   }
 }
 
+// A time given twice pairs its first copy, whether the frame comes just before or just after.
+TEST(AssociateByTime, ARepeatedTimePairsItsFirstCopy) {
+  const std::vector<double> repeated = {0.9, 1.0, 1.0, 1.0, 1.2};
+  EXPECT_EQ(associateByTime({0.99}, repeated), (Pairs{{0, 1}}));
+  EXPECT_EQ(associateByTime({1.01}, repeated), (Pairs{{0, 1}}));
+  EXPECT_EQ(associateByTime({1.0}, repeated), (Pairs{{0, 1}}));
+}
+
 TEST(AssociateByTime, RejectsUnsortedInputAndBadTolerance) {
   EXPECT_THROW(associateByTime({0.0, 0.2, 0.1}, {0.0}), InvalidArgument);
   EXPECT_THROW(associateByTime({0.0}, {0.0, std::nan("")}), InvalidArgument);

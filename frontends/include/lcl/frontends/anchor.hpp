@@ -24,8 +24,8 @@ struct AnchorParams {
   /// SCR poses used for the consensus (each costs one SCR query).
   int num_samples = 8;
   /// Frames between two samples, so that the samples span more than a burst of wrong poses. A
-  /// sample is the first frame with an SCR pose from each multiple of this on (each frame
-  /// tried is one SCR query).
+  /// sample is the first frame with an SCR pose from each multiple of this on, at least half
+  /// this many frames after the previous sample (each frame tried is one SCR query).
   int sample_spacing_frames = 15;
   /// A sample agrees with a proposal within these (m, rad). Loose: SCR errors are ~1-2 m.
   double translation_tol_m = 3.0;

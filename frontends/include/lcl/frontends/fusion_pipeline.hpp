@@ -121,7 +121,8 @@ struct FusionSummary {
   std::size_t scr_queries_without_pose = 0;
   std::size_t scr_priors_inserted = 0;
   std::size_t scr_priors_retracted = 0;
-  /// Candidates rejected, by filter name ("no_scr_pose" when SCR had no pose).
+  /// Candidates rejected, by filter name ("no_scr_pose": frames tried without an SCR pose, a
+  /// selection's retries on the next frames included).
   std::vector<std::pair<std::string, std::size_t>> rejections;
   std::size_t loop_closures = 0;
   /// Frames whose SLAM step from the previous frame exceeded the odometry's max_step_m or
