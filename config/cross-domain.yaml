@@ -10,6 +10,7 @@ scr_prior:
 odometry:          # the odometry of the cross-domain cases: SiMpLE on MulRan, not PIN-SLAM
   rotation_sigma_rad: 0.0015     # SiMpLE's per-frame rms on DCC_01: 0.0014 rad per axis
   translation_sigma_m: 0.07      # rms 0.049 / 0.021 / 0.031 m; 0.07 chosen on seeds 1-10
+  translation_sigma_per_m: 0     # a constant sigma, as it was tuned
   bias_window_frames: 200        # remove its constant translation bias (odometry_bias.hpp)
 smoother:
   relinearize_skip: 1   # corrections of tens of metres after a burst: relinearize every update

@@ -3,9 +3,10 @@
 strategy: dense            # dense | interval | turning | uncertainty | none
 scr_retry_frames: 10       # a selected frame without an SCR pose passes to the next ones (0: dropped)
 
-odometry:                  # BetweenFactor noise per frame, [omega; v] tangent
-  rotation_sigma_rad: 0.002
-  translation_sigma_m: 0.02
+odometry:                  # BetweenFactor noise per frame, [omega; v] tangent (SiMpLE's)
+  rotation_sigma_rad: 0.0015
+  translation_sigma_m: 0.01      # sigma = sqrt(translation_sigma_m^2 + (per_m * step)^2)
+  translation_sigma_per_m: 0.05  # 5 % of the SLAM step's length
   max_step_m: 10.0               # a larger SLAM step per frame is a SLAM failure (a break):
   max_step_rad: 1.0              # its factor's sigmas become the step, SCR places what follows
   bias_window_frames: 0          # beyond the paper, 0 = off: estimate and remove a constant

@@ -30,8 +30,16 @@ void requireRotationSigma(const char* name, double value) {
 void OdometryNoiseParams::validate() const {
   requireRotationSigma("odometry rotation_sigma_rad", rotation_sigma_rad);
   requirePositive("odometry translation_sigma_m", translation_sigma_m);
+  if (!(translation_sigma_per_m >= 0.0) || !std::isfinite(translation_sigma_per_m)) {
+    throw InvalidArgument("odometry translation_sigma_per_m must be >= 0 and finite, got " +
+                          numberForMessage(translation_sigma_per_m));
+  }
   requirePositive("odometry max_step_m", max_step_m);
   requirePositive("odometry max_step_rad", max_step_rad);
+}
+
+double odometryTranslationSigma(const OdometryNoiseParams& params, double step_m) {
+  return std::hypot(params.translation_sigma_m, params.translation_sigma_per_m * step_m);
 }
 
 RobustKernelPtr makeKernelOrGaussian(const std::string& name, double parameter) {

@@ -311,10 +311,14 @@ struct FusionPipeline::Impl final : FrameAccess {
 
   /// The odometry noise, or for a break one as loose as the step itself (logged once).
   NoiseModel odometryNoiseOfStep(std::size_t i, const SE3& T_step) {
-    if (!isBreak(T_step)) return odometry_noise;
+    const OdometryNoiseParams& o = params.odometry;
+    if (!isBreak(T_step)) {
+      if (o.translation_sigma_per_m == 0.0) return odometry_noise;
+      return poseNoise(o.rotation_sigma_rad,
+                       odometryTranslationSigma(o, T_step.translation().norm()));
+    }
     const double distance = T_step.translation().norm();
     const double angle = T_step.rotation().angle();
-    const OdometryNoiseParams& o = params.odometry;
     const double sigma_m = std::max(distance, o.max_step_m);
     const double sigma_rad = std::max(angle, o.max_step_rad);
     if (!summary.odometry_breaks.empty() && summary.odometry_breaks.back() >= i) {

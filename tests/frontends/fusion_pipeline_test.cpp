@@ -400,6 +400,18 @@ TEST(FusionPipeline, ScrAtALowerRateThanTheLidarStillAnchorsAndPlacesSparsePrior
   EXPECT_LT(ate(retried.T_world_body, c.gt), 0.5 * ate(dropped.T_world_body, c.gt));
 }
 
+// The odometry's translation sigma: a floor and 5 % of the step, summed in quadrature.
+TEST(FusionPipeline, OdometryTranslationSigmaGrowsWithTheStep) {
+  OdometryNoiseParams odometry;
+  EXPECT_DOUBLE_EQ(odometryTranslationSigma(odometry, 0.0), 0.01);
+  EXPECT_DOUBLE_EQ(odometryTranslationSigma(odometry, 1.0), std::hypot(0.01, 0.05));
+  EXPECT_DOUBLE_EQ(odometryTranslationSigma(odometry, 3.0), std::hypot(0.01, 0.15));
+  odometry.translation_sigma_per_m = 0.0;
+  EXPECT_DOUBLE_EQ(odometryTranslationSigma(odometry, 3.0), 0.01);
+  odometry.translation_sigma_per_m = -0.01;
+  EXPECT_THROW(odometry.validate(), InvalidArgument);
+}
+
 TEST(FusionPipeline, NoAnchorSaysWhy) {
   const Case c = makeCase(600, 0, 0);
   const std::string few = finishError(

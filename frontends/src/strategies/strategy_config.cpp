@@ -224,6 +224,7 @@ FusionConfig readSections(const std::string& source, const YAML::Node& root) {
   SectionReader odometry(source, root, "odometry");
   odometry.read("rotation_sigma_rad", f.odometry.rotation_sigma_rad);
   odometry.read("translation_sigma_m", f.odometry.translation_sigma_m);
+  odometry.read("translation_sigma_per_m", f.odometry.translation_sigma_per_m);
   odometry.read("max_step_m", f.odometry.max_step_m);
   odometry.read("max_step_rad", f.odometry.max_step_rad);
   odometry.read("bias_window_frames", f.odometry_bias.window_frames);

@@ -29,10 +29,15 @@
 
 namespace lcl::frontends {
 
-/// Noise of the SLAM relative motion, per frame, over the [omega; v] tangent.
+/// Noise of the SLAM relative motion, per frame, over the [omega; v] tangent. The defaults are
+/// those of SiMpLE's LiDAR odometry, the SLAM of the shared cases (docs/strategies.md): 0.0014 rad
+/// per axis, and 3-5 % of the step forward on KITTI and DCC.
 struct OdometryNoiseParams {
-  double rotation_sigma_rad = 0.002;
-  double translation_sigma_m = 0.02;
+  double rotation_sigma_rad = 0.0015;
+  /// Translation sigma per frame, a floor and a part proportional to the step's length
+  /// (registration errs in proportion to the motion): odometryTranslationSigma().
+  double translation_sigma_m = 0.01;
+  double translation_sigma_per_m = 0.05;
   /// A SLAM step between two frames larger than these (m, rad) is a SLAM failure, not motion
   /// (10 m per frame is 360 km/h at 10 Hz): its factor's sigmas become the step itself (at
   /// least these), so that the SCR priors, no longer gated against the broken chain, place the
@@ -41,6 +46,10 @@ struct OdometryNoiseParams {
   double max_step_rad = 1.0;
   void validate() const;
 };
+
+/// The translation sigma of one odometry factor whose SLAM step is `step_m` metres:
+/// `sqrt(translation_sigma_m^2 + (translation_sigma_per_m * step_m)^2)`.
+double odometryTranslationSigma(const OdometryNoiseParams& params, double step_m);
 
 /// `makeRobustKernel(name, parameter)`, or nullptr (a Gaussian factor) for "none"; throws
 /// InvalidArgument for an unknown name or a parameter that is not > 0.
