@@ -168,7 +168,7 @@ struct Square {
 TEST(FusionPipeline, ALoopClosureRemovesTheDriftAroundTheLoop) {
   // Given before the frames arrive. The drift is 800 sigmas of the loop's own noise: the
   // pipeline's Huber kernel still closes it (LoopClosureFactor's Cauchy default left it at
-  // 4.3 m).
+  // 5.1 m).
   const Square sq;
   ASSERT_LT(sq.gt.back().translation().norm(), 5.0);  // closed up to the corner arcs
   FusionPipeline open_pipeline = sq.pipeline();

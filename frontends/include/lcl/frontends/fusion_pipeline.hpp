@@ -103,7 +103,8 @@ struct FusionParams {
   RetractionParams retraction;
   LoopClosureParams loops;
   /// The smoother's defaults except relinearize_skip 10 (GTSAM's iSAM2 default): on the dense
-  /// cases the same ATE to 5 mm with 38 % fewer instructions (docs/fusion.md).
+  /// cases the same ATE to 5 mm with 38 % fewer instructions (docs/fusion.md; measured with the
+  /// previous odometry defaults).
   backend::IncrementalSmootherParams smoother = [] {
     backend::IncrementalSmootherParams p;
     p.relinearize_skip = 10;
