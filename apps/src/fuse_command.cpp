@@ -96,9 +96,7 @@ void checkTimeBases(const FuseOptions& o, const FuseInputs& in,
   for (const io::ScrObservation& pose : scr) {
     if (pose.t < frame_times.front() || pose.t > frame_times.back()) continue;
     ++poses_inside;
-    const auto next = std::lower_bound(frame_times.begin(), frame_times.end(), pose.t);
-    double nearest = *next - pose.t;
-    if (next != frame_times.begin()) nearest = std::min(nearest, pose.t - *(next - 1));
+    const double nearest = std::abs(frame_times[io::nearestIndex(frame_times, pose.t)] - pose.t);
     poses_near_a_frame += nearest <= o.scr_max_dt_s ? 1 : 0;
   }
   if (2 * frames_paired >= frames_inside || 2 * poses_near_a_frame >= poses_inside) return;

@@ -106,11 +106,15 @@ void drawGridAndScaleBar(cv::Mat& image, const Viewport& view, double grid_m,
 
 constexpr int kLegendRowPx = 28, kLegendWidthPx = 250;
 
+int legendHeight(const std::vector<Layer>& layers) {
+  return kLegendRowPx * static_cast<int>(layers.size()) + 12;
+}
+
 // The corner of the plot area (top right, top left, bottom right, bottom left) where the legend
 // covers the fewest drawn points.
 cv::Point legendCorner(const Viewport& view, const std::vector<Layer>& layers,
                        const PlotOptions& options) {
-  const int height = kLegendRowPx * static_cast<int>(layers.size()) + 12;
+  const int height = legendHeight(layers);
   const int right = options.width_px - kMarginRight - kLegendWidthPx - 10;
   const int left = view.left + 10, top = kMarginTop + 10, bottom = view.bottom - height - 10;
   const std::array<cv::Point, 4> corners = {cv::Point(right, top), cv::Point(left, top),
@@ -134,7 +138,7 @@ cv::Point legendCorner(const Viewport& view, const std::vector<Layer>& layers,
 void drawLegend(cv::Mat& image, const std::vector<Layer>& layers, cv::Point corner) {
   const int row_px = kLegendRowPx, width = kLegendWidthPx;
   const int x = corner.x, y = corner.y;
-  const int height = row_px * static_cast<int>(layers.size()) + 12;
+  const int height = legendHeight(layers);
   cv::rectangle(image, {x, y}, {x + width, y + height}, kWhite, cv::FILLED);
   cv::rectangle(image, {x, y}, {x + width, y + height}, kBlack, 1);
   for (std::size_t k = 0; k < layers.size(); ++k) {

@@ -54,7 +54,6 @@ struct FusionPipeline::Impl final : FrameAccess {
   ScrCovarianceModel covariance_model;
   RobustKernelPtr scr_kernel;
   RobustKernelPtr loop_kernel;
-  NoiseModel odometry_noise;
   OdometryBiasEstimator odometry_bias;
   Matrix6 fixed_scr_covariance;
 
@@ -93,7 +92,6 @@ struct FusionPipeline::Impl final : FrameAccess {
         covariance_model(ScrCovarianceModel::ScaledBase(p.scr.covariance)),
         scr_kernel(makeKernelOrGaussian(p.scr.kernel, p.scr.kernel_parameter)),
         loop_kernel(makeKernelOrGaussian(p.loops.kernel, p.loops.kernel_parameter)),
-        odometry_noise(poseNoise(p.odometry.rotation_sigma_rad, p.odometry.translation_sigma_m)),
         odometry_bias(p.odometry_bias) {
     if (!scr_source) throw InvalidArgument("FusionPipeline: scr_source is empty");
     if (params.anchor_mode == AnchorMode::kGroundTruthFirst && !T_world_body_first) {
@@ -313,7 +311,6 @@ struct FusionPipeline::Impl final : FrameAccess {
   NoiseModel odometryNoiseOfStep(std::size_t i, const SE3& T_step) {
     const OdometryNoiseParams& o = params.odometry;
     if (!isBreak(T_step)) {
-      if (o.translation_sigma_per_m == 0.0) return odometry_noise;
       return poseNoise(o.rotation_sigma_rad,
                        odometryTranslationSigma(o, T_step.translation().norm()));
     }

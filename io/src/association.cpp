@@ -22,7 +22,8 @@ void checkSorted(const std::vector<double>& times, const char* name) {
   }
 }
 
-// Index of the element of `times` nearest to t (times non-empty and sorted).
+}  // namespace
+
 std::size_t nearestIndex(const std::vector<double>& times, double t) {
   const auto it = std::lower_bound(times.begin(), times.end(), t);
   if (it == times.begin()) return 0;
@@ -35,8 +36,6 @@ std::size_t nearestIndex(const std::vector<double>& times, double t) {
                                                    times[hi - 1]) -
                                   times.begin());
 }
-
-}  // namespace
 
 void AssociationParams::validate() const {
   if (!(max_time_difference_s >= 0.0) || !std::isfinite(max_time_difference_s)) {

@@ -50,7 +50,7 @@ SE3 parseBodyExtrinsic(const std::string& text) {
   }
   if (v.size() != 7) throw fail(std::to_string(v.size()) + " numbers");
   const Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
-  if (!(std::abs(q.norm() - 1.0) <= 1e-2)) {
+  if (!(std::abs(q.norm() - 1.0) <= TrajectoryReadOptions{}.quaternion_tolerance)) {
     throw fail("quaternion norm " + numberForMessage(q.norm()) + " is not 1");
   }
   return SE3(SO3(q), Vector3(v[0], v[1], v[2]));

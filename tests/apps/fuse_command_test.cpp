@@ -188,18 +188,15 @@ TEST(FuseCommand, RelativeErrorsOfATrajectoryShorterThan100mAreNull) {
   EXPECT_NE(r.run.out.find("n/a"), std::string::npos) << r.run.out;
 }
 
-/// The number after the first `key` of a metrics.json text (NaN if absent).
-double topLevelNumber(const std::string& metrics, const std::string& key) {
-  const std::size_t at = metrics.find("\"" + key + "\": ");
+/// The number after the first `key` of a metrics.json text at or after `from` (NaN if absent).
+double numberAfter(const std::string& metrics, const std::string& key, std::size_t from = 0) {
+  const std::size_t at = from == std::string::npos ? from : metrics.find("\"" + key + "\": ", from);
   return at == std::string::npos ? std::nan("") : std::stod(metrics.substr(at + key.size() + 4));
 }
 
 /// The number after `key` in the object `object` of a metrics.json text (NaN if absent).
 double metricOf(const std::string& metrics, const std::string& object, const std::string& key) {
-  const std::size_t at = metrics.find("\"" + object + "\"");
-  const std::size_t key_at = metrics.find("\"" + key + "\": ", at);
-  if (at == std::string::npos || key_at == std::string::npos) return std::nan("");
-  return std::stod(metrics.substr(key_at + key.size() + 4));
+  return numberAfter(metrics, key, metrics.find("\"" + object + "\""));
 }
 
 // SCR and ground truth of another body (rotated by pi about x, 0.957 m above the SLAM body, as
@@ -337,9 +334,9 @@ TEST(FuseCommand, CountsTheScrQueriesWithoutAPose) {
                          dir.write("odd.tum", odd_frames), {"--strategy", "interval"});
   ASSERT_EQ(r.run.exit_code, 0) << r.run.err;
   const std::string metrics = io::testing::readText(r.out_dir + "/metrics.json");
-  const double without = topLevelNumber(metrics, "scr_queries_without_pose");
+  const double without = numberAfter(metrics, "scr_queries_without_pose");
   EXPECT_GT(without, 0.0) << metrics;
-  EXPECT_LT(without, topLevelNumber(metrics, "scr_queries")) << metrics;
+  EXPECT_LT(without, numberAfter(metrics, "scr_queries")) << metrics;
   EXPECT_NE(r.run.out.find("; " + std::to_string(static_cast<int>(without)) +
                            " without a pose), priors "),
             std::string::npos)
@@ -350,9 +347,9 @@ TEST(FuseCommand, CountsTheScrQueriesWithoutAPose) {
       fuse(full, full.write("slam.tum", straightTum(0.0, 400)),
            full.write("scr.tum", straightTum(0.0, 400)), {"--strategy", "interval"});
   ASSERT_EQ(all.run.exit_code, 0) << all.run.err;
-  EXPECT_EQ(topLevelNumber(io::testing::readText(all.out_dir + "/metrics.json"),
-                           "scr_queries_without_pose"),
-            0.0);
+  EXPECT_EQ(
+      numberAfter(io::testing::readText(all.out_dir + "/metrics.json"), "scr_queries_without_pose"),
+      0.0);
   EXPECT_EQ(all.run.out.find("without a pose"), std::string::npos) << all.run.out;
 }
 

@@ -68,7 +68,7 @@ TEST(TopViewPlot, TheLegendTakesACornerFreeOfTheTrajectory) {
     return n;
   };
   // Where a one-row legend sat, at the top right of the 1200 px wide plot, right of its sample.
-  EXPECT_GT(fused_pixels_in(cv::Rect(1200 - 30 - 230 - 10 + 70, 70, 160, 40)), 200);
+  EXPECT_GT(fused_pixels_in(cv::Rect(1200 - 30 - 250 - 10 + 70, 70, 160, 40)), 200);
 }
 
 TEST(TopViewPlot, RejectsEmptyLayersAndBadOptions) {

@@ -49,6 +49,10 @@ TEST(AssociateByTime, ARepeatedTimePairsItsFirstCopy) {
   EXPECT_EQ(associateByTime({0.99}, repeated), (Pairs{{0, 1}}));
   EXPECT_EQ(associateByTime({1.01}, repeated), (Pairs{{0, 1}}));
   EXPECT_EQ(associateByTime({1.0}, repeated), (Pairs{{0, 1}}));
+  EXPECT_EQ(nearestIndex(repeated, 1.01), 1u);
+  EXPECT_EQ(nearestIndex(repeated, 1.15), 4u);
+  EXPECT_EQ(nearestIndex(repeated, -5.0), 0u);
+  EXPECT_EQ(nearestIndex(repeated, 5.0), 4u);
 }
 
 TEST(AssociateByTime, RejectsUnsortedInputAndBadTolerance) {

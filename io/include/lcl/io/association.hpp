@@ -17,6 +17,10 @@ struct AssociationParams {
   void validate() const;
 };
 
+/// Index of the element of `times` (non-empty, non-decreasing, s) nearest to `t`; of a time
+/// given twice, the first copy.
+std::size_t nearestIndex(const std::vector<double>& times, double t);
+
 /// Index pairs `(i, j)` of `times_a[i]` and `times_b[j]` (both non-decreasing, s):
 /// each i is paired with its nearest j if within the tolerance; when several i pick the same j,
 /// only the nearest keeps it. The result is unique in i and in j and strictly increasing in

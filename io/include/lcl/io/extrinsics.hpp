@@ -30,9 +30,10 @@ std::vector<LoopClosure> applyBodyExtrinsic(std::vector<LoopClosure> loops,
                                             const SE3& T_bodySlam_bodyScr);
 
 /// `T_bodySlam_bodyScr` as a command line gives it: `"tx ty tz qx qy qz qw"` (TUM order; the
-/// quaternion within 1e-2 of unit norm, normalized) or the name `nclt-pin-slam`, PIN-SLAM's
-/// NCLT body as the SLAM body and NCLT's as the SCR and ground-truth body (the inverse of
-/// ncltBodyFromPinSlamBody()). Throws InvalidArgument quoting the text and the problem.
+/// quaternion within TrajectoryReadOptions::quaternion_tolerance of unit norm, normalized) or
+/// the name `nclt-pin-slam`, PIN-SLAM's NCLT body as the SLAM body and NCLT's as the SCR and
+/// ground-truth body (the inverse of ncltBodyFromPinSlamBody()). Throws InvalidArgument quoting
+/// the text and the problem.
 SE3 parseBodyExtrinsic(const std::string& text);
 
 /// `T_world_odom` that maps the first pose of `odom_trajectory` onto `T_world_first`
