@@ -75,6 +75,13 @@ retraction:                # re-check of inserted priors, removal by FactorId
   recheck_after_frames: 30
   quantile: 0.9999
 
+recovery:                  # beyond the paper: a second world-frame hypothesis challenges one
+  enabled: true            # that rejected the SCR poses for window_frames (fusion_pipeline.hpp)
+  window_frames: 150       # frames without an accepted pose, half of them rejected ones
+  decision_frames: 1200    # the challenger wins if it accepts more than
+  win_ratio: 3.5           #   win_ratio x the current hypothesis's poses + win_margin
+  win_margin: 50           # over these frames; dropped once it trails by win_margin
+
 loops:                     # --loops: LoopClosureFactor weighting (fusion_pipeline.hpp)
   kernel: huber            # convex: closes a true loop after long drift; cauchy all but ignores it
   kernel_parameter: 1.345

@@ -4,6 +4,7 @@ lcl_add_module(frontends
   SOURCES
     src/anchor.cpp
     src/fusion_params.cpp
+    src/fusion_hypothesis.cpp
     src/fusion_pipeline.cpp
     src/odometry_bias.cpp
     src/scr_frames.cpp

@@ -238,9 +238,8 @@ void runFuse(const FuseOptions& o) {
   if (config.fusion.anchor_mode == frontends::AnchorMode::kGroundTruthFirst) {
     first = groundTruthAtFirstFrame(in);
   }
-  frontends::FusionPipeline pipeline(
-      config.fusion, frontends::makeStrategy(config),
-      [&](std::size_t frame) { return in.scr_by_frame[frame]; }, first);
+  frontends::FusionPipeline pipeline = frontends::makeFusionPipeline(
+      config, [&](std::size_t frame) { return in.scr_by_frame[frame]; }, first);
   pipeline.setLogger(
       [](const std::string& line) { std::fprintf(stderr, "lcl fuse: %s\n", line.c_str()); });
   for (const io::LoopClosure& loop : in.loops) {
@@ -262,7 +261,9 @@ void runFuse(const FuseOptions& o) {
       .add("scr_priors_retracted", s.scr_priors_retracted)
       .add("scr_priors_final", s.prior_frames.size())
       .add("odometry_breaks", s.odometry_breaks.size())
-      .add("loop_closures", s.loop_closures);
+      .add("loop_closures", s.loop_closures)
+      .add("challenges", s.challenges)
+      .add("recoveries", s.recoveries);
   if (config.fusion.odometry_bias.window_frames > 0) {
     const Vector3& b = s.odometry_bias;
     json.add("odometry_bias_m_per_frame", std::vector<double>{b.x(), b.y(), b.z()})
@@ -307,6 +308,10 @@ void runFuse(const FuseOptions& o) {
       s.scr_queries_without_pose > 0
           ? "; " + std::to_string(s.scr_queries_without_pose) + " without a pose"
           : std::string();
+  if (!s.recoveries.empty()) {
+    std::printf("world frame replaced %zu time(s) after %zu challenge(s), last at frame %zu\n",
+                s.recoveries.size(), s.challenges, s.recoveries.back());
+  }
   std::printf(
       "frames %zu, SCR queries %zu (%.2f %%%s), priors %zu inserted, %zu retracted; "
       "%.3f s total, %.4f / %.4f ms per frame (p50 / p99)\n",

@@ -91,11 +91,26 @@ JsonObject& JsonObject::add(const std::string& key, const JsonObject& value) {
   return *this;
 }
 
-JsonObject& JsonObject::add(const std::string& key, const std::vector<double>& values) {
+namespace {
+
+template <typename T, typename Format>
+std::string arrayText(const std::vector<T>& values, Format format) {
   std::string text = "[";
-  for (std::size_t k = 0; k < values.size(); ++k) text += (k ? ", " : "") + number(values[k]);
+  for (std::size_t k = 0; k < values.size(); ++k) text += (k ? ", " : "") + format(values[k]);
+  return text + "]";
+}
+
+}  // namespace
+
+JsonObject& JsonObject::add(const std::string& key, const std::vector<double>& values) {
   order_.emplace_back(false, scalars_.size());
-  scalars_.emplace_back(key, text + "]");
+  scalars_.emplace_back(key, arrayText(values, [](double v) { return number(v); }));
+  return *this;
+}
+
+JsonObject& JsonObject::add(const std::string& key, const std::vector<std::size_t>& values) {
+  order_.emplace_back(false, scalars_.size());
+  scalars_.emplace_back(key, arrayText(values, [](std::size_t v) { return std::to_string(v); }));
   return *this;
 }
 

@@ -66,6 +66,25 @@ void RetractionParams::validate() const {
   }
 }
 
+void RecoveryParams::validate() const {
+  if (window_frames < 1) {
+    throw InvalidArgument("recovery window_frames must be >= 1, got " +
+                          std::to_string(window_frames));
+  }
+  if (decision_frames < window_frames) {
+    throw InvalidArgument(
+        "recovery decision_frames must be >= window_frames = " + std::to_string(window_frames) +
+        ", got " + std::to_string(decision_frames));
+  }
+  if (!(win_ratio >= 1.0) || !std::isfinite(win_ratio)) {
+    throw InvalidArgument("recovery win_ratio must be >= 1 and finite, got " +
+                          numberForMessage(win_ratio));
+  }
+  if (win_margin < 0) {
+    throw InvalidArgument("recovery win_margin must be >= 0, got " + std::to_string(win_margin));
+  }
+}
+
 void FusionParams::validateAnchor() const {
   anchor.validate();
   requireRotationSigma("first_pose_sigma_rad", first_pose_sigma_rad);
@@ -78,6 +97,7 @@ void FusionParams::validate() const {
   scr.validate();
   validateAnchor();
   retraction.validate();
+  recovery.validate();
   loops.validate();
   smoother.validate();
   if (log_every_frames < 1) {

@@ -106,6 +106,9 @@ TEST(FuseCommand, WritesEveryOutputOnTheDemoCase) {
         "\"end_point_m\"", "\"timing\"", "\"total_s\"", "\"frame_ms_p50\"", "\"frame_ms_p99\""}) {
     EXPECT_NE(metrics.find(key), std::string::npos) << key;
   }
+  // No burst to recover from in the demo case: no world frame replaced.
+  EXPECT_NE(metrics.find("\"recoveries\": []"), std::string::npos) << metrics;
+  EXPECT_NE(metrics.find("\"challenges\": "), std::string::npos) << metrics;
   // The table laid out like the paper's Table 1.
   for (const char* row : {"SCR ", "SLAM ", "fused "}) {
     EXPECT_NE(r.run.out.find(row), std::string::npos) << r.run.out;

@@ -26,8 +26,8 @@ int main(int argc, char** argv) {
   const auto scr =
       lcl::frontends::scrByFrame(slam, lcl::io::readScrPoses(dir + "scr.tum"), {}, dir + "scr.tum");
   const lcl::frontends::FusionConfig config;  // or loadFusionConfig("config/fusion.yaml")
-  lcl::frontends::FusionPipeline pipeline(config.fusion, lcl::frontends::makeStrategy(config),
-                                          lcl::frontends::scrSourceOf(scr));
+  lcl::frontends::FusionPipeline pipeline =
+      lcl::frontends::makeFusionPipeline(config, lcl::frontends::scrSourceOf(scr));
   for (const lcl::io::StampedPose& frame : slam) pipeline.addFrame(frame.T_world_body);
   const lcl::frontends::FusionResult result = pipeline.finish();
 

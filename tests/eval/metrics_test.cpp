@@ -176,10 +176,12 @@ TEST(Metrics, JsonHasEveryMetricAndEscapes) {
   JsonObject o;
   o.add("text", "a \"quoted\"\nline")
       .add("nan", std::nan(""))
-      .add("list", std::vector<double>{1, 2.5});
-  EXPECT_EQ(
-      o.str(),
-      "{\n  \"text\": \"a \\\"quoted\\\"\\nline\",\n  \"nan\": null,\n  \"list\": [1, 2.5]\n}");
+      .add("list", std::vector<double>{1, 2.5})
+      .add("frames", std::vector<std::size_t>{3, 1835})
+      .add("none", std::vector<std::size_t>{});
+  EXPECT_EQ(o.str(),
+            "{\n  \"text\": \"a \\\"quoted\\\"\\nline\",\n  \"nan\": null,\n  \"list\": [1, 2.5],\n"
+            "  \"frames\": [3, 1835],\n  \"none\": []\n}");
   EXPECT_THROW(parseAlignment("sim3"), InvalidArgument);
   EXPECT_EQ(parseAlignment("first"), Alignment::kFirstPose);
 }

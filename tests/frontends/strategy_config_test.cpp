@@ -61,6 +61,14 @@ TEST(StrategyConfig, TheShippedFilesLoad) {
   EXPECT_EQ(defaults.fusion.loops.kernel, "huber");
   EXPECT_EQ(parseFusionConfig("loops: {kernel: cauchy}\n").fusion.loops.kernel, "cauchy");
   EXPECT_NE(errorOf("loops:\n  kernel: bogus\n").find("test.yaml:2:"), std::string::npos);
+  EXPECT_EQ(defaults.fusion.recovery.window_frames, RecoveryParams{}.window_frames);
+  EXPECT_DOUBLE_EQ(defaults.fusion.recovery.win_ratio, RecoveryParams{}.win_ratio);
+  EXPECT_FALSE(parseFusionConfig("recovery: {enabled: false}\n").fusion.recovery.enabled);
+  const std::string ratio = errorOf("recovery:\n  win_ratio: 0.5\n");
+  EXPECT_NE(ratio.find("test.yaml:2:"), std::string::npos) << ratio;
+  EXPECT_NE(ratio.find("win_ratio"), std::string::npos) << ratio;
+  const std::string frames = errorOf("recovery:\n  window_frames: 200\n  decision_frames: 100\n");
+  EXPECT_NE(frames.find("decision_frames"), std::string::npos) << frames;
 }
 
 TEST(StrategyConfig, NamesTheKeyTheValueAndTheLine) {

@@ -218,7 +218,7 @@ FusionConfig readSections(const std::string& source, const YAML::Node& root) {
   });
   top.rejectUnknownKeys({"odometry", "scr_prior", "anchor", "interval", "turning", "uncertainty",
                          "motion_consistency", "window_mean", "segment", "gate", "retraction",
-                         "loops", "smoother"});
+                         "recovery", "loops", "smoother"});
 
   FusionParams& f = c.fusion;
   SectionReader odometry(source, root, "odometry");
@@ -313,6 +313,15 @@ FusionConfig readSections(const std::string& source, const YAML::Node& root) {
   retraction.rejectUnknownKeys();
   retraction.validate([&] { f.retraction.validate(); });
 
+  SectionReader recovery(source, root, "recovery");
+  recovery.read("enabled", f.recovery.enabled);
+  recovery.read("window_frames", f.recovery.window_frames);
+  recovery.read("decision_frames", f.recovery.decision_frames);
+  recovery.read("win_ratio", f.recovery.win_ratio);
+  recovery.read("win_margin", f.recovery.win_margin);
+  recovery.rejectUnknownKeys();
+  recovery.validate([&] { f.recovery.validate(); });
+
   SectionReader loops(source, root, "loops");
   loops.read("kernel", f.loops.kernel);
   loops.read("kernel_parameter", f.loops.kernel_parameter);
@@ -395,6 +404,13 @@ Strategy makeStrategy(const FusionConfig& config) {
   }
   return Strategy(std::move(selector), std::move(filters),
                   static_cast<std::size_t>(config.scr_retry_frames));
+}
+
+FusionPipeline makeFusionPipeline(const FusionConfig& config, ScrSource scr_source,
+                                  std::optional<SE3> T_world_body_first) {
+  return FusionPipeline(
+      config.fusion, [config] { return makeStrategy(config); }, std::move(scr_source),
+      T_world_body_first);
 }
 
 }  // namespace lcl::frontends

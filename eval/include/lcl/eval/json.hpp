@@ -25,6 +25,7 @@ class JsonObject {
   JsonObject& add(const std::string& key, const JsonObject& value);
   /// An array of numbers.
   JsonObject& add(const std::string& key, const std::vector<double>& values);
+  JsonObject& add(const std::string& key, const std::vector<std::size_t>& values);
 
   /// The object as text, indented by two spaces per level starting at `indent`.
   std::string str(int indent = 0) const;

@@ -13,6 +13,9 @@
 /// The world frame comes from the ground-truth first pose (AnchorMode::kGroundTruthFirst, the
 /// paper's setup: a tight prior on X(0)) or from a consensus of the first SCR poses
 /// (kEstimate, anchor.hpp); frames are buffered until that consensus exists, then replayed.
+/// An estimated world frame can be wrong (a burst of self-consistent wrong SCR poses at the
+/// start), and a burst can capture the estimate later; RecoveryParams says how a second
+/// hypothesis challenges it.
 /// The library never prints: progress goes to the logger callback, if set.
 
 #include <functional>
@@ -91,6 +94,28 @@ struct RetractionParams {
   void validate() const;
 };
 
+/// Beyond the paper: recovery from a wrong world frame (AnchorMode::kEstimate, dense
+/// strategies). When the strategy has accepted no SCR pose for `window_frames` frames while
+/// rejecting at least half of them, a challenger is started: a second hypothesis whose world
+/// frame is the consensus (anchor.hpp) of the SCR samples of that window, replayed from frame 0
+/// with a fresh strategy. Both then follow the stream. The truth recurs after every burst of
+/// wrong poses and each burst is a different wrong place, so the hypothesis that accepts more
+/// SCR poses over the next `decision_frames` frames is right: the challenger replaces the
+/// current one if it accepted more than `win_ratio` times as many plus `win_margin`, and is
+/// dropped as soon as the current one has accepted `win_margin` more than it (the stream came
+/// back to the current hypothesis), when its consensus agrees with the current estimate, or
+/// when it finds none. An open challenge at the end of the stream keeps the current hypothesis.
+struct RecoveryParams {
+  bool enabled = true;
+  int window_frames = 150;
+  int decision_frames = 1200;
+  double win_ratio = 3.5;
+  int win_margin = 50;
+  /// Throws InvalidArgument naming the parameter and value (frames >= 1, decision_frames >=
+  /// window_frames, win_ratio >= 1, win_margin >= 0).
+  void validate() const;
+};
+
 struct FusionParams {
   OdometryNoiseParams odometry;
   OdometryBiasParams odometry_bias;
@@ -101,6 +126,7 @@ struct FusionParams {
   double first_pose_sigma_rad = 1e-3;
   double first_pose_sigma_m = 1e-3;
   RetractionParams retraction;
+  RecoveryParams recovery;
   LoopClosureParams loops;
   /// The smoother's defaults except relinearize_skip 10 (GTSAM's iSAM2 default): on the dense
   /// cases the same ATE to 5 mm with 38 % fewer instructions (docs/fusion.md; measured with the
@@ -121,6 +147,8 @@ struct FusionParams {
 /// Returns the SCR pose of a frame (called at most once per frame); nullopt if none.
 using ScrSource = std::function<std::optional<ScrMeasurement>(std::size_t frame)>;
 using Logger = std::function<void(const std::string&)>;
+/// Makes the strategy in its initial state: a challenger (RecoveryParams) needs its own.
+using StrategyFactory = std::function<Strategy()>;
 
 struct FusionSummary {
   std::size_t frames = 0;
@@ -150,6 +178,11 @@ struct FusionSummary {
   /// number of windows it was measured on (odometry_bias.hpp).
   Vector3 odometry_bias = Vector3::Zero();
   std::size_t odometry_bias_windows = 0;
+  /// Challengers started (RecoveryParams) and the frames at which one replaced the current
+  /// hypothesis (the result is the last one's; its counts of priors and rejections are its
+  /// own over the whole stream, the SCR queries those of every hypothesis).
+  std::size_t challenges = 0;
+  std::vector<std::size_t> recoveries;
   /// Wall time spent in addFrame / finish for each frame (ms), in frame order.
   std::vector<double> frame_ms;
   double total_s = 0.0;
@@ -165,6 +198,10 @@ class FusionPipeline {
  public:
   /// `T_world_body_first`: required for kGroundTruthFirst (the ground truth of frame 0).
   /// Throws InvalidArgument for invalid params or a missing first pose.
+  FusionPipeline(const FusionParams& params, StrategyFactory make_strategy, ScrSource scr_source,
+                 std::optional<SE3> T_world_body_first = std::nullopt);
+  /// The same with one strategy instance: no recovery (a challenger needs a strategy of its
+  /// own), whatever params.recovery says.
   FusionPipeline(const FusionParams& params, Strategy strategy, ScrSource scr_source,
                  std::optional<SE3> T_world_body_first = std::nullopt);
   ~FusionPipeline();

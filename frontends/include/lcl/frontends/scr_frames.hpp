@@ -6,7 +6,7 @@
 ///
 ///     const io::Trajectory slam = io::readTrajectory("slam.tum");
 ///     const auto scr = frontends::scrByFrame(slam, io::readScrPoses("scr.tum"), {}, "scr.tum");
-///     FusionPipeline pipeline(config.fusion, makeStrategy(config), scrSourceOf(scr));
+///     FusionPipeline pipeline = makeFusionPipeline(config, scrSourceOf(scr));
 ///     for (const io::StampedPose& frame : slam) pipeline.addFrame(frame.T_world_body);
 
 #include <optional>

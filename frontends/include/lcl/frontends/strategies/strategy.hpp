@@ -7,6 +7,7 @@
 /// file has no pose at that time: SCR often runs at a lower rate than the LiDAR) passes its
 /// selection on to the following frames, up to `retry_frames` of them, until one has a pose.
 
+#include <algorithm>
 #include <memory>
 #include <optional>
 #include <string>
@@ -39,6 +40,9 @@ class Strategy {
   /// Call after each new frame: decides frame `newest - delay()` (if not decided yet and it
   /// exists). Returns the decision if that frame was selected, nullopt otherwise.
   std::optional<StrategyDecision> step(FrameAccess& frames);
+  /// Frames before `frame` are not decided (none is selected): a strategy that joins a stream
+  /// late (a challenger, fusion_pipeline.hpp).
+  void startAt(std::size_t frame) { next_frame_ = std::max(next_frame_, frame); }
   /// Call at the end of the stream: decides every frame not decided yet.
   std::vector<StrategyDecision> finish(FrameAccess& frames);
 

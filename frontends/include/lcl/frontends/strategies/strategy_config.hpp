@@ -65,4 +65,9 @@ FusionConfig parseFusionConfig(const std::string& yaml_text,
 /// The selector and filters that `config.strategy` names (see the file comment).
 Strategy makeStrategy(const FusionConfig& config);
 
+/// A pipeline with `config`'s parameters and strategy, the strategy made anew for each
+/// hypothesis (RecoveryParams). Throws as the FusionPipeline constructor does.
+FusionPipeline makeFusionPipeline(const FusionConfig& config, ScrSource scr_source,
+                                  std::optional<SE3> T_world_body_first = std::nullopt);
+
 }  // namespace lcl::frontends
