@@ -81,6 +81,7 @@ recovery:                  # beyond the paper: a second world-frame hypothesis c
   decision_frames: 1200    # the challenger wins if it accepts more than
   win_ratio: 3.5           #   win_ratio x the current hypothesis's poses + win_margin
   win_margin: 50           # over these frames; dropped once it trails by win_margin
+  adopt_quantile: 0.999    # a winner keeps the replaced one's earlier priors that pass this gate
 
 loops:                     # --loops: LoopClosureFactor weighting (fusion_pipeline.hpp)
   kernel: huber            # convex: closes a true loop after long drift; cauchy all but ignores it

@@ -36,8 +36,13 @@ ScrCache::ScrCache(ScrSource source, const Logger* logger)
 const std::optional<ScrMeasurement>& ScrCache::get(std::size_t i) {
   Slot& slot = slots_.at(i);
   if (slot.queried) return slot.measurement;
+  try {
+    slot.measurement = source_(i);
+  } catch (...) {  // the frame is asked again next time
+    source_failed_ = true;
+    throw;
+  }
   slot.queried = true;
-  slot.measurement = source_(i);
   ++queries_;
   if (slot.measurement) {
     const ScrMeasurement& m = *slot.measurement;
@@ -188,8 +193,7 @@ void Hypothesis::tryAnchor() {
   anchored = true;
   log("anchor: T_world_odom from " + std::to_string(result.inlier_frames.size()) + " of " +
       std::to_string(anchor_samples.size()) + " SCR samples, frames " +
-      std::to_string(anchor_samples.front().frame) + ".." + std::to_string(i) + "; frames 0.." +
-      std::to_string(i) + " replayed");
+      std::to_string(start_frame) + ".." + std::to_string(i) + " replayed");
 }
 
 void Hypothesis::addReadyLoops(std::size_t i, std::vector<FactorPtr>& factors) {
@@ -242,11 +246,16 @@ void Hypothesis::flushUpdate(std::vector<FactorPtr> extra, const Values& values)
 void Hypothesis::handle(const StrategyDecision& decision) {
   if (decision.accepted) {
     queuePrior(decision.frame, *decision.scr);
-    accepted_frames.push_back(decision.frame);
+    // An anchor inlier has its prior already; the current hypothesis could not earn it.
+    if (!anchor_inliers.count(decision.frame)) accepted_frames.push_back(decision.frame);
     last_accepted_frame = std::max(last_accepted_frame, decision.frame);
   } else {
     ++rejections[decision.rejected_by];
     if (decision.scr) rejected_frames.push_back(decision.frame);
+    const auto window = static_cast<std::size_t>(params.recovery.window_frames);
+    while (!rejected_frames.empty() && rejected_frames.front() + window <= decision.frame) {
+      rejected_frames.pop_front();
+    }
   }
 }
 
@@ -275,7 +284,7 @@ bool Hypothesis::isBreak(const SE3& T_step) const {
 }
 
 /// The odometry noise, or for a break one as loose as the step itself (logged once).
-NoiseModel Hypothesis::odometryNoiseOfStep(std::size_t i, const SE3& T_step) {
+NoiseModel Hypothesis::odometryNoiseOfStep(std::size_t i, const SE3& T_step, bool record) {
   const OdometryNoiseParams& o = params.odometry;
   if (!isBreak(T_step)) {
     return poseNoise(o.rotation_sigma_rad,
@@ -285,7 +294,7 @@ NoiseModel Hypothesis::odometryNoiseOfStep(std::size_t i, const SE3& T_step) {
   const double angle = T_step.rotation().angle();
   const double sigma_m = std::max(distance, o.max_step_m);
   const double sigma_rad = std::max(angle, o.max_step_rad);
-  if (!summary.odometry_breaks.empty() && summary.odometry_breaks.back() >= i) {
+  if (!record || (!summary.odometry_breaks.empty() && summary.odometry_breaks.back() >= i)) {
     return poseNoise(sigma_rad, sigma_m);  // a frame built again (replay after a failure)
   }
   summary.odometry_breaks.push_back(i);
@@ -376,6 +385,46 @@ void Hypothesis::addFrame(const SE3& T_odom_body) {
   catchUp();
 }
 
+std::size_t Hypothesis::adoptEarlierPriors(const Hypothesis& previous, double gate_quantile,
+                                           const std::vector<PendingLoop>& loops_before_start) {
+  constexpr std::size_t kChunkFrames = 50;
+  const double threshold = chiSquare6Quantile(gate_quantile);
+  std::size_t adopted = 0;
+  const std::size_t joined = start_frame;
+  while (start_frame > 0) {
+    const std::size_t end = start_frame;
+    const std::size_t begin = end > kChunkFrames ? end - kChunkFrames : 0;
+    std::vector<FactorPtr> factors;
+    Values values;
+    SE3 T_world_next = estimate(end);
+    for (std::size_t k = end; k-- > begin;) {
+      const SE3 T_slam_step = slam[k].between(slam[k + 1]);
+      const SE3 T_prev_curr = odometry_bias.corrected(T_slam_step);
+      T_world_next = T_world_next * T_prev_curr.inverse();
+      values.insert(X(k), T_world_next);
+      factors.push_back(std::make_shared<BetweenFactor>(
+          X(k), X(k + 1), T_prev_curr, odometryNoiseOfStep(k + 1, T_slam_step, false)));
+    }
+    flushUpdate(std::move(factors), values);
+    start_frame = begin;
+    for (std::size_t k = end; k-- > begin;) {
+      if (!previous.has_prior[k]) continue;
+      const std::optional<ScrMeasurement>& m = scr_cache.get(k);
+      if (!m) continue;
+      const Vector6 r = estimate(k).between(m->T_world_body).Log();
+      if (mahalanobisSquared(r, marginalCovariance(k) + scrCovariance(*m)) > threshold) continue;
+      queuePrior(k, *m);
+      ++adopted;
+    }
+    if (!pending_factors.empty()) flushUpdate({}, Values());
+  }
+  for (const PendingLoop& loop : loops_before_start) addLoop(loop);
+  for (std::size_t frame : previous.summary.odometry_breaks) {
+    if (frame < joined) summary.odometry_breaks.push_back(frame);  // sorted by finish()
+  }
+  return adopted;
+}
+
 void Hypothesis::throwNoAnchor() const {
   const AnchorParams& a = params.anchor;
   const std::string why = anchor_samples_taken < static_cast<std::size_t>(a.num_samples)
@@ -407,6 +456,11 @@ FusionResult Hypothesis::finish() {
   if (!pending_factors.empty() || !pending_removals.empty() || !late_loops.empty()) {
     flushUpdate(std::move(late_loops), Values());
   }
+  // Frames added back after a take-over are visited out of order (adoptEarlierPriors).
+  std::sort(summary.odometry_breaks.begin(), summary.odometry_breaks.end());
+  summary.odometry_breaks.erase(
+      std::unique(summary.odometry_breaks.begin(), summary.odometry_breaks.end()),
+      summary.odometry_breaks.end());
   FusionResult result;
   const Values values = smoother.estimate();
   result.T_world_body.reserve(processed);

@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 #include <unordered_set>
+#include <utility>
 #include <vector>
 
 #include "lcl/frontends/fusion_pipeline.hpp"
@@ -26,6 +27,8 @@ class ScrCache {
   void addFrame() { slots_.emplace_back(); }
   const std::optional<ScrMeasurement>& get(std::size_t i);
   std::size_t queries() const { return queries_; }
+  /// Whether the source threw since the last call (the exception passed through get()).
+  bool takeSourceFailure() { return std::exchange(source_failed_, false); }
   std::size_t queriesWithoutPose() const { return without_pose_; }
 
  private:
@@ -38,6 +41,7 @@ class ScrCache {
   std::vector<Slot> slots_;
   std::size_t queries_ = 0;
   std::size_t without_pose_ = 0;
+  bool source_failed_ = false;
 };
 
 struct PendingLoop {
@@ -70,6 +74,15 @@ struct Hypothesis final : FrameAccess {
   void addLoop(const PendingLoop& loop) { loops.push_back(loop); }
   /// Decides the frames still pending and applies the last factors; `frame_ms` is not filled.
   FusionResult finish();
+  /// After this hypothesis replaced `previous` (a challenger that joined late): the frames
+  /// before start_frame enter the smoother, in chunks going back in time, and each SCR prior
+  /// `previous` held on them is taken over if it passes a Mahalanobis gate (chi-square 6 dof,
+  /// `gate_quantile`) against this hypothesis's estimate, extended back from start_frame by
+  /// the odometry. The previous hypothesis was right before it was captured, so its priors
+  /// from then are kept, and those it took from the burst that captured it are not. `loops`:
+  /// the loop closures left out when this hypothesis joined. Returns the priors taken over.
+  std::size_t adoptEarlierPriors(const Hypothesis& previous, double gate_quantile,
+                                 const std::vector<PendingLoop>& loops_before_start);
   /// Throws lcl::Error saying why no anchor was found (call when !anchored at the end).
   [[noreturn]] void throwNoAnchor() const;
 
@@ -87,8 +100,8 @@ struct Hypothesis final : FrameAccess {
   std::vector<std::size_t> accepted_frames;
   /// Frame of the newest accepted decision, or of the anchor when none.
   std::size_t last_accepted_frame = 0;
-  /// Frames of the decisions that rejected an SCR pose, newest last, pruned to the recent ones
-  /// by the pipeline.
+  /// Frames of the decisions that rejected an SCR pose, newest last: those of the last
+  /// recovery.window_frames frames (pruned here and by the pipeline).
   std::deque<std::size_t> rejected_frames;
 
   FusionParams params;
@@ -138,7 +151,8 @@ struct Hypothesis final : FrameAccess {
   void handle(const StrategyDecision& decision);
   void recheckPriors();
   bool isBreak(const SE3& T_step) const;
-  NoiseModel odometryNoiseOfStep(std::size_t i, const SE3& T_step);
+  /// `record`: log a break and list it in the summary (not for frames added back).
+  NoiseModel odometryNoiseOfStep(std::size_t i, const SE3& T_step, bool record = true);
   void frameFactors(std::size_t i, bool chained, std::vector<FactorPtr>& factors, Values& values);
   void afterUpdate(std::size_t i);
   void processFrame(std::size_t i);

@@ -83,6 +83,10 @@ void RecoveryParams::validate() const {
   if (win_margin < 0) {
     throw InvalidArgument("recovery win_margin must be >= 0, got " + std::to_string(win_margin));
   }
+  if (!(adopt_quantile > 0.0 && adopt_quantile < 1.0)) {
+    throw InvalidArgument("recovery adopt_quantile must be in (0, 1), got " +
+                          numberForMessage(adopt_quantile));
+  }
 }
 
 void FusionParams::validateAnchor() const {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <exception>
 #include <memory>
 
 #include "fusion_hypothesis.hpp"
@@ -34,7 +35,7 @@ struct FusionPipeline::Impl {
   Logger logger;
   detail::ScrCache scr_cache;
   std::vector<SE3> slam;
-  std::vector<detail::PendingLoop> loops;  // every one given, for a challenger's replay
+  std::vector<detail::PendingLoop> loops;  // every one given, for challengers and take-overs
   std::unique_ptr<Hypothesis> current;
   std::unique_ptr<Hypothesis> challenger;
   std::size_t challenge_frame = 0;  // the newest frame when the challenger was started
@@ -84,17 +85,14 @@ struct FusionPipeline::Impl {
     no_challenge_before = now + window;
     log("frame " + std::to_string(now) + ": no SCR pose accepted since frame " +
         std::to_string(h.last_accepted_frame) + " and " + std::to_string(h.rejected_frames.size()) +
-        " rejected; a challenger estimates the world "
-        "frame from frame " +
-        std::to_string(first) + " on");
+        " rejected; a challenger estimates the world frame from frame " + std::to_string(first) +
+        " on");
     challenger = std::make_unique<Hypothesis>(
         params, make_strategy(), scr_cache, std::nullopt, &logger,
         std::vector<SE3>(slam.begin(), slam.begin() + static_cast<std::ptrdiff_t>(first)),
         "challenger: ");
     for (const detail::PendingLoop& loop : loops) addLoopTo(*challenger, loop);
-    for (std::size_t k = first; k < slam.size(); ++k) {
-      if (!feedChallenger(slam[k])) return;
-    }
+    feedChallenger();
   }
 
   /// A challenger has no variables before it joined: loops reaching back further are left out.
@@ -102,21 +100,47 @@ struct FusionPipeline::Impl {
     if (std::min(loop.i, loop.j) >= h.start_frame) h.addLoop(loop);
   }
 
-  /// Gives the challenger a frame; drops it if its update throws (the current one goes on).
-  bool feedChallenger(const SE3& T_odom_body) {
+  /// Gives the challenger the frames it has not had. An exception of the user's SCR source
+  /// passes through (the challenger catches up with the next frame); anything else drops the
+  /// challenger, and the current hypothesis goes on.
+  void feedChallenger() {
+    scr_cache.takeSourceFailure();
     try {
-      challenger->addFrame(T_odom_body);
-      return true;
-    } catch (const Error& e) {
+      while (challenger->slam.size() < slam.size()) {
+        challenger->addFrame(slam[challenger->slam.size()]);
+      }
+    } catch (const std::exception& e) {
+      if (scr_cache.takeSourceFailure()) throw;
       log(std::string("challenger dropped: ") + e.what());
       challenger.reset();
-      return false;
     }
   }
 
   void dropChallenger(const std::string& why) {
     log("frame " + std::to_string(current->newest()) + ": challenger dropped: " + why);
     challenger.reset();
+  }
+
+  /// The challenger replaces the current hypothesis and takes over its earlier priors (it
+  /// stays in place if that throws). Returns whether it did.
+  bool takeOver() {
+    std::vector<detail::PendingLoop> left_out;
+    for (const detail::PendingLoop& loop : loops) {
+      if (std::min(loop.i, loop.j) < challenger->start_frame) left_out.push_back(loop);
+    }
+    const std::size_t joined = challenger->start_frame;
+    try {
+      const std::size_t adopted =
+          challenger->adoptEarlierPriors(*current, params.recovery.adopt_quantile, left_out);
+      log("the " + std::to_string(joined) + " frames before the challenger joined added back, " +
+          "with " + std::to_string(adopted) + " of the replaced hypothesis's SCR priors on them");
+    } catch (const std::exception& e) {
+      dropChallenger(std::string("taking over the earlier frames failed: ") + e.what());
+      return false;
+    }
+    current = std::move(challenger);
+    current->log_prefix.clear();
+    return true;
   }
 
   /// The challenge's outcome, if due (RecoveryParams).
@@ -155,12 +179,9 @@ struct FusionPipeline::Impl {
     if (static_cast<double>(b) > r.win_ratio * static_cast<double>(a) + r.win_margin) {
       log("frame " + std::to_string(now) + ": the challenger accepted " + std::to_string(b) +
           " SCR poses since frame " + std::to_string(challenge_frame) +
-          ", the current "
-          "hypothesis " +
-          std::to_string(a) + ": the challenger's world frame replaces it");
-      current = std::move(challenger);
-      current->log_prefix.clear();
-      recoveries.push_back(now);
+          ", the current hypothesis " + std::to_string(a) +
+          ": the challenger's world frame replaces it");
+      if (takeOver()) recoveries.push_back(now);
     } else {
       dropChallenger("it accepted " + std::to_string(b) + " SCR poses in " +
                      std::to_string(r.decision_frames) + " frames, the current hypothesis " +
@@ -210,7 +231,7 @@ void FusionPipeline::addFrame(const SE3& T_odom_body) {
   Impl& s = *impl_;
   if (!isFinite(Value(T_odom_body))) {
     throw InvalidArgument("FusionPipeline::addFrame: the pose of frame " +
-                          std::to_string(s.slam.size()) + " is not finite");
+                          std::to_string(s.current->slam.size()) + " is not finite");
   }
   if (s.recoveryApplies()) s.slam.push_back(T_odom_body);
   s.scr_cache.addFrame();
@@ -219,9 +240,10 @@ void FusionPipeline::addFrame(const SE3& T_odom_body) {
     Clock::time_point start;
     ~RecordTime() { frame_ms.push_back(msSince(start)); }
   } record{s.frame_ms, start};
-  if (s.challenger && !s.feedChallenger(T_odom_body)) s.challenger_checked = false;
+  // The current hypothesis first: an exception from the user's source reaches the caller.
   s.current->addFrame(T_odom_body);
   if (!s.recoveryApplies()) return;
+  if (s.challenger) s.feedChallenger();
   s.judgeChallenge();
   if (!s.challenger) {
     s.challenger_checked = false;

@@ -231,7 +231,12 @@ TEST(FusionPipeline, RejectsBadLoopClosuresAndFramesAndCarriesOn) {
   EXPECT_THROW(dirty.addLoopClosure(3, 3, SE3(), Matrix6::Identity()), InvalidArgument);
   for (std::size_t i = 0; i < sq.slam.size(); ++i) {
     if (i == 7) {
-      EXPECT_THROW(dirty.addFrame(SE3(SO3(), Vector3(0, nan, 0))), InvalidArgument);
+      try {
+        dirty.addFrame(SE3(SO3(), Vector3(0, nan, 0)));
+        ADD_FAILURE() << "a pose that is not finite was taken";
+      } catch (const InvalidArgument& e) {
+        EXPECT_NE(std::string(e.what()).find("frame 7 "), std::string::npos) << e.what();
+      }
     }
     dirty.addFrame(sq.slam[i]);
     clean.addFrame(sq.slam[i]);

@@ -3,8 +3,11 @@
 // result untouched when it is a burst.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
 #include "lcl/frontends/fusion_pipeline.hpp"
@@ -21,14 +24,18 @@ using testing::SyntheticStream;
 /// SCR in a wrong place: the true poses moved by one rigid world transform (15 m, 0.3 rad), so
 /// that the burst agrees with itself and with the odometry as the truth does.
 struct BurstCase {
-  static constexpr std::size_t n = 1000;
+  std::size_t n;
   std::vector<SE3> gt, slam;
   std::vector<ScrMeasurement> scr;
 
-  BurstCase(std::size_t burst_begin, std::size_t burst_end) {
+  /// With `slam_jump_at`, the SLAM fails there: its poses from that frame on jump by 30 m and
+  /// 0.5 rad (an odometry break).
+  BurstCase(std::size_t burst_begin, std::size_t burst_end, std::size_t frames = 1000,
+            std::optional<std::size_t> slam_jump_at = std::nullopt)
+      : n(frames) {
     std::vector<double> yaw_rate(n, 0.0);
-    for (std::size_t corner : {150, 420, 700}) {
-      for (std::size_t j = corner; j < corner + 20; ++j) yaw_rate[j] = M_PI / 40;
+    for (std::size_t corner : {150, 420, 700, 1000}) {
+      for (std::size_t j = corner; j < std::min(corner + 20, n); ++j) yaw_rate[j] = M_PI / 40;
     }
     gt = SyntheticStream::drive(n, 1.0, yaw_rate);
     Vector6 drift;
@@ -36,6 +43,11 @@ struct BurstCase {
     slam = {SE3()};
     for (std::size_t i = 1; i < n; ++i) {
       slam.push_back(slam.back() * gt[i - 1].between(gt[i]) * SE3::Exp(drift));
+    }
+    if (slam_jump_at) {
+      Vector6 jump;
+      jump << 0, 0, 0.5, 30.0, 0, 0;
+      for (std::size_t i = *slam_jump_at; i < n; ++i) slam[i] = SE3::Exp(jump) * slam[i];
     }
     Vector6 offset;
     offset << 0, 0, 0.3, 15.0, -4.0, 0;
@@ -95,11 +107,39 @@ TEST(Recovery, AChallengerReplacesAWorldFrameTakenFromABurstAtTheStart) {
   EXPECT_LT(recovered.summary.recoveries[0], 700u);
   EXPECT_LT(c.ate(recovered.T_world_body), 2.0) << c.ate(captured.T_world_body);
   // The frames after the burst end within the SCR noise of the truth.
-  for (std::size_t i = 300; i < BurstCase::n; i += 50) {
+  for (std::size_t i = 300; i < c.n; i += 50) {
     EXPECT_LT((recovered.T_world_body[i].translation() - c.gt[i].translation()).norm(), 2.0) << i;
   }
-  EXPECT_EQ(recovered.summary.scr_queries, BurstCase::n);  // asked once per frame
-  EXPECT_EQ(recovered.summary.frame_ms.size(), BurstCase::n);
+  EXPECT_EQ(recovered.summary.scr_queries, c.n);  // asked once per frame
+  EXPECT_EQ(recovered.summary.frame_ms.size(), c.n);
+}
+
+TEST(Recovery, ATakeOverKeepsThePriorsFromBeforeTheCapture) {
+  // A SLAM failure at frame 400 with a burst right after it: nothing holds the estimate
+  // across the break, so it follows the burst, and the true poses after the burst are then
+  // rejected. The challenger that replaces it joins after the burst; the priors of frames
+  // 0..399 come back with it.
+  const BurstCase c(400, 650, 1300, 400);
+  const FusionResult captured = run(c, shortRecovery(false));
+  const FusionResult recovered = run(c, shortRecovery(true));
+  ASSERT_EQ(recovered.summary.recoveries.size(), 1u);
+  double early_error = 0.0;
+  for (std::size_t i = 0; i < 400; ++i) {
+    early_error += (recovered.T_world_body[i].translation() - c.gt[i].translation()).norm() / 400;
+  }
+  EXPECT_LT(early_error, 1.0);
+  // Across the break only the priors place frames 0..399: every one of the captured
+  // hypothesis's there is taken over.
+  auto priorsBefore400 = [](const FusionResult& r) {
+    return std::count_if(r.summary.prior_frames.begin(), r.summary.prior_frames.end(),
+                         [](std::size_t frame) { return frame < 400; });
+  };
+  EXPECT_GT(priorsBefore400(captured), 20);
+  EXPECT_EQ(priorsBefore400(recovered), priorsBefore400(captured));
+  EXPECT_LT(c.ate(recovered.T_world_body), 0.5 * c.ate(captured.T_world_body));
+  for (std::size_t i = 700; i < c.n; i += 50) {
+    EXPECT_LT((recovered.T_world_body[i].translation() - c.gt[i].translation()).norm(), 2.0) << i;
+  }
 }
 
 TEST(Recovery, AChallengerFromABurstInTheMiddleIsDroppedAndChangesNothing) {
@@ -109,7 +149,7 @@ TEST(Recovery, AChallengerFromABurstInTheMiddleIsDroppedAndChangesNothing) {
   EXPECT_GE(challenged.summary.challenges, 1u);
   EXPECT_TRUE(challenged.summary.recoveries.empty());
   ASSERT_EQ(challenged.T_world_body.size(), single.T_world_body.size());
-  for (std::size_t i = 0; i < BurstCase::n; ++i) {
+  for (std::size_t i = 0; i < c.n; ++i) {
     ASSERT_EQ(challenged.T_world_body[i].matrix(), single.T_world_body[i].matrix()) << i;
   }
   EXPECT_LT(c.ate(challenged.T_world_body), 1.5);
@@ -124,6 +164,45 @@ TEST(Recovery, NeedsAStrategyPerHypothesis) {
   const FusionResult result = pipeline.finish();
   EXPECT_EQ(result.summary.challenges, 0u);
   EXPECT_GT(c.ate(result.T_world_body), 8.0);
+}
+
+TEST(Recovery, NotWithTheGroundTruthAnchor) {
+  const BurstCase c(350, 560);
+  FusionConfig config = shortRecovery(true);
+  config.fusion.anchor_mode = AnchorMode::kGroundTruthFirst;
+  FusionPipeline pipeline = makeFusionPipeline(config, c.source(), c.gt[0]);
+  for (const SE3& T : c.slam) pipeline.addFrame(T);
+  EXPECT_EQ(pipeline.finish().summary.challenges, 0u);
+}
+
+TEST(Recovery, AnScrSourceThatThrowsDuringAChallengeReachesTheCallerAndTheRunGoesOn) {
+  // The burst in the middle starts a challenge near frame 420; the source fails once at
+  // frame 470. The caller sees the exception, the frame is asked again with the next one, and
+  // the result has every frame, as without the failure.
+  const BurstCase c(350, 560);
+  const FusionResult reference = run(c, shortRecovery(true));
+  bool failed_once = false;
+  FusionPipeline pipeline = makeFusionPipeline(shortRecovery(true), [&](std::size_t i) {
+    if (i == 470 && !failed_once) {
+      failed_once = true;
+      throw std::runtime_error("localizer crashed");
+    }
+    return std::optional<ScrMeasurement>(c.scr[i]);
+  });
+  std::size_t exceptions = 0;
+  for (const SE3& T : c.slam) {
+    try {
+      pipeline.addFrame(T);
+    } catch (const std::runtime_error&) {
+      ++exceptions;
+    }
+  }
+  const FusionResult result = pipeline.finish();
+  EXPECT_EQ(exceptions, 1u);
+  ASSERT_EQ(result.T_world_body.size(), c.n);
+  EXPECT_GE(result.summary.challenges, 1u);
+  EXPECT_EQ(result.summary.scr_queries, c.n);
+  EXPECT_NEAR(c.ate(result.T_world_body), c.ate(reference.T_world_body), 0.05);
 }
 
 TEST(Recovery, ValidatesItsParameters) {

@@ -61,8 +61,13 @@ TEST(StrategyConfig, TheShippedFilesLoad) {
   EXPECT_EQ(defaults.fusion.loops.kernel, "huber");
   EXPECT_EQ(parseFusionConfig("loops: {kernel: cauchy}\n").fusion.loops.kernel, "cauchy");
   EXPECT_NE(errorOf("loops:\n  kernel: bogus\n").find("test.yaml:2:"), std::string::npos);
-  EXPECT_EQ(defaults.fusion.recovery.window_frames, RecoveryParams{}.window_frames);
-  EXPECT_DOUBLE_EQ(defaults.fusion.recovery.win_ratio, RecoveryParams{}.win_ratio);
+  const RecoveryParams& recovery = defaults.fusion.recovery;
+  EXPECT_EQ(recovery.enabled, RecoveryParams{}.enabled);
+  EXPECT_EQ(recovery.window_frames, RecoveryParams{}.window_frames);
+  EXPECT_EQ(recovery.decision_frames, RecoveryParams{}.decision_frames);
+  EXPECT_DOUBLE_EQ(recovery.win_ratio, RecoveryParams{}.win_ratio);
+  EXPECT_EQ(recovery.win_margin, RecoveryParams{}.win_margin);
+  EXPECT_DOUBLE_EQ(recovery.adopt_quantile, RecoveryParams{}.adopt_quantile);
   EXPECT_FALSE(parseFusionConfig("recovery: {enabled: false}\n").fusion.recovery.enabled);
   const std::string ratio = errorOf("recovery:\n  win_ratio: 0.5\n");
   EXPECT_NE(ratio.find("test.yaml:2:"), std::string::npos) << ratio;

@@ -319,6 +319,7 @@ FusionConfig readSections(const std::string& source, const YAML::Node& root) {
   recovery.read("decision_frames", f.recovery.decision_frames);
   recovery.read("win_ratio", f.recovery.win_ratio);
   recovery.read("win_margin", f.recovery.win_margin);
+  recovery.read("adopt_quantile", f.recovery.adopt_quantile);
   recovery.rejectUnknownKeys();
   recovery.validate([&] { f.recovery.validate(); });
 

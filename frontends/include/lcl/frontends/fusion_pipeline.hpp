@@ -94,25 +94,30 @@ struct RetractionParams {
   void validate() const;
 };
 
-/// Beyond the paper: recovery from a wrong world frame (AnchorMode::kEstimate, dense
-/// strategies). When the strategy has accepted no SCR pose for `window_frames` frames while
-/// rejecting at least half of them, a challenger is started: a second hypothesis whose world
-/// frame is the consensus (anchor.hpp) of the SCR samples of that window, replayed from frame 0
-/// with a fresh strategy. Both then follow the stream. The truth recurs after every burst of
-/// wrong poses and each burst is a different wrong place, so the hypothesis that accepts more
-/// SCR poses over the next `decision_frames` frames is right: the challenger replaces the
-/// current one if it accepted more than `win_ratio` times as many plus `win_margin`, and is
-/// dropped as soon as the current one has accepted `win_margin` more than it (the stream came
-/// back to the current hypothesis), when its consensus agrees with the current estimate, or
-/// when it finds none. An open challenge at the end of the stream keeps the current hypothesis.
+/// Beyond the paper: recovery from a wrong world frame (AnchorMode::kEstimate). When the
+/// strategy has accepted no SCR pose for `window_frames` frames while rejecting at least half
+/// of them (only a dense strategy queries that often), a challenger is started: a second
+/// hypothesis with its own smoother and a fresh strategy that joins the stream at the first
+/// frame of that rejected run, its world frame the consensus (anchor.hpp) of the SCR samples
+/// from there on. Both then follow the stream; a challenger's failure (an exception) drops it. The
+/// truth recurs after every burst of wrong poses and each burst is a different wrong place, so the
+/// hypothesis that accepts more SCR poses over the next `decision_frames` frames is right: the
+/// challenger replaces the current one if it accepted more than `win_ratio` times as many plus
+/// `win_margin`, and is dropped as soon as the current one has accepted `win_margin` more than it
+/// (the stream came back to the current hypothesis), when its consensus agrees with the current
+/// estimate, or when it finds none. An open challenge at the end of the stream keeps the current
+/// hypothesis. A challenger that wins takes over the earlier priors of the hypothesis it replaces
+/// that pass a Mahalanobis gate (`adopt_quantile`) against its estimate, extended back by the
+/// odometry: those from before that hypothesis was captured.
 struct RecoveryParams {
   bool enabled = true;
   int window_frames = 150;
   int decision_frames = 1200;
   double win_ratio = 3.5;
   int win_margin = 50;
+  double adopt_quantile = 0.999;
   /// Throws InvalidArgument naming the parameter and value (frames >= 1, decision_frames >=
-  /// window_frames, win_ratio >= 1, win_margin >= 0).
+  /// window_frames, win_ratio >= 1, win_margin >= 0, 0 < adopt_quantile < 1).
   void validate() const;
 };
 
@@ -179,8 +184,9 @@ struct FusionSummary {
   Vector3 odometry_bias = Vector3::Zero();
   std::size_t odometry_bias_windows = 0;
   /// Challengers started (RecoveryParams) and the frames at which one replaced the current
-  /// hypothesis (the result is the last one's; its counts of priors and rejections are its
-  /// own over the whole stream, the SCR queries those of every hypothesis).
+  /// hypothesis. After a replacement the counts of priors and rejections are the winner's:
+  /// its own from the frame it joined at, plus the earlier priors it took over; the SCR
+  /// queries are those of every hypothesis.
   std::size_t challenges = 0;
   std::vector<std::size_t> recoveries;
   /// Wall time spent in addFrame / finish for each frame (ms), in frame order.
