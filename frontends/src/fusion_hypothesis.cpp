@@ -388,7 +388,7 @@ void Hypothesis::addFrame(const SE3& T_odom_body) {
 std::size_t Hypothesis::adoptEarlierPriors(const Hypothesis& previous, double gate_quantile,
                                            const std::vector<PendingLoop>& loops_before_start) {
   constexpr std::size_t kChunkFrames = 50;
-  const double threshold = chiSquare6Quantile(gate_quantile);
+  MahalanobisGate gate(MahalanobisGateParams{gate_quantile});
   std::size_t adopted = 0;
   const std::size_t joined = start_frame;
   while (start_frame > 0) {
@@ -411,8 +411,7 @@ std::size_t Hypothesis::adoptEarlierPriors(const Hypothesis& previous, double ga
       if (!previous.has_prior[k]) continue;
       const std::optional<ScrMeasurement>& m = scr_cache.get(k);
       if (!m) continue;
-      const Vector6 r = estimate(k).between(m->T_world_body).Log();
-      if (mahalanobisSquared(r, marginalCovariance(k) + scrCovariance(*m)) > threshold) continue;
+      if (!gate.check(*this, k, *m).accepted) continue;
       queuePrior(k, *m);
       ++adopted;
     }
