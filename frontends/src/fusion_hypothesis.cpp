@@ -73,6 +73,7 @@ Hypothesis::Hypothesis(const FusionParams& p, Strategy s, ScrCache& cache, std::
       T_world_body_first(first),
       logger(log_to),
       start_frame(frames_before.size()),
+      joined_at(frames_before.size()),
       log_prefix(std::move(prefix)),
       smoother((p.validate(), p.smoother)),
       covariance_model(ScrCovarianceModel::ScaledBase(p.scr.covariance)),
@@ -87,6 +88,7 @@ Hypothesis::Hypothesis(const FusionParams& p, Strategy s, ScrCache& cache, std::
   slam = std::move(frames_before);
   has_prior.assign(start_frame, false);
   processed = start_frame;
+  in_smoother = start_frame;
   Vector6 variances;
   variances << Vector3::Constant(std::pow(p.scr.covariance.base_sigma_rotation, 2)),
       Vector3::Constant(std::pow(p.scr.covariance.base_sigma_translation, 2));
@@ -121,7 +123,10 @@ SE3 Hypothesis::estimate(std::size_t i) const {
 Matrix6 Hypothesis::marginalCovariance(std::size_t i) const {
   checkIndex(i, processed);
   i = std::max(i, start_frame);
-  if (i + kNewestMarginalProxyFrames < processed) return smoother.marginalCovariance(X(i));
+  // Not for frames added back after a take-over: the newest marginal does not bound theirs.
+  if (i + kNewestMarginalProxyFrames < processed || i < joined_at) {
+    return smoother.marginalCovariance(X(i));
+  }
   if (!newest_marginal) newest_marginal = smoother.marginalCovariance(X(processed - 1));
   return *newest_marginal;
 }
@@ -352,13 +357,16 @@ void Hypothesis::processFrame(std::size_t i) {
   Values values;
   frameFactors(i, true, factors, values);
   flushUpdate(std::move(factors), values);
+  in_smoother = i + 1;
   afterUpdate(i);
 }
 
-/// Every frame received but not yet in the smoother: the buffered ones once anchored, and
-/// those of an update that threw.
+/// Every frame received but not yet in the smoother (the buffered ones once anchored, and
+/// those of an update that threw), and the steps of the frames in it whose step threw (an
+/// exception of the SCR source).
 void Hypothesis::catchUp() {
   if (replay_due) replayBuffered();
+  while (processed < in_smoother) afterUpdate(processed);
   while (processed < slam.size()) processFrame(processed);
 }
 
@@ -370,8 +378,9 @@ void Hypothesis::replayBuffered() {
   Values values;
   for (std::size_t i = first; i < slam.size(); ++i) frameFactors(i, false, factors, values);
   flushUpdate(std::move(factors), values);
+  in_smoother = slam.size();
   replay_due = false;
-  for (std::size_t i = first; i < slam.size(); ++i) afterUpdate(i);
+  while (processed < in_smoother) afterUpdate(processed);
 }
 
 void Hypothesis::addFrame(const SE3& T_odom_body) {
@@ -419,7 +428,8 @@ std::size_t Hypothesis::adoptEarlierPriors(const Hypothesis& previous, double ga
   }
   for (const PendingLoop& loop : loops_before_start) addLoop(loop);
   for (std::size_t frame : previous.summary.odometry_breaks) {
-    if (frame < joined) summary.odometry_breaks.push_back(frame);  // sorted by finish()
+    // Frame `joined` too: its step was never built forward. Sorted by finish().
+    if (frame <= joined) summary.odometry_breaks.push_back(frame);
   }
   return adopted;
 }

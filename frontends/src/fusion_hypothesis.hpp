@@ -110,6 +110,7 @@ struct Hypothesis final : FrameAccess {
   std::optional<SE3> T_world_body_first;
   const Logger* logger;
   std::size_t start_frame;  // the first frame in the smoother
+  std::size_t joined_at;    // the first frame given forward (0 unless a challenger)
   std::string log_prefix;
   backend::IncrementalSmoother smoother;
   ScrCovarianceModel covariance_model;
@@ -121,7 +122,8 @@ struct Hypothesis final : FrameAccess {
 
   std::vector<SE3> slam;
   std::vector<bool> has_prior;
-  std::size_t processed = 0;
+  std::size_t processed = 0;    // frames whose strategy step ran (or began)
+  std::size_t in_smoother = 0;  // frames whose factors are in the smoother
   bool anchored = false;
   std::vector<AnchorSample> anchor_samples;
   std::size_t anchor_samples_taken = 0;  // over the run, the slid-out ones included

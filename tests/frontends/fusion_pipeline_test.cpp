@@ -7,6 +7,7 @@
 #include <functional>
 #include <limits>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -274,6 +275,43 @@ TEST(FusionPipeline, AnUpdateThatThrowsDropsItsLoopAndTheRunGoesOn) {
   ASSERT_EQ(r.T_world_body.size(), 600u);
   EXPECT_LT(ate(r.T_world_body, c.gt), 1.0);
   EXPECT_FALSE(r.summary.prior_frames.empty());
+}
+
+TEST(FusionPipeline, AnScrSourceThatThrowsInTheAnchorReplayCostsOneDecision) {
+  // The world frame is found at frame 105 and frames 0..105 are replayed; the source fails
+  // once there, at frame 50. The exception reaches the caller, and the run goes on: every
+  // frame's step runs once, the source is asked for frame 50 again, one decision is lost.
+  const Case c = makeCase(600, 300, 15);
+  FusionConfig config;
+  const FusionResult reference = run(c, config);
+  bool failed_once = false;
+  FusionPipeline pipeline(config.fusion, makeStrategy(config), [&](std::size_t i) {
+    if (i == 50 && !failed_once) {
+      failed_once = true;
+      throw std::runtime_error("localizer crashed");
+    }
+    return std::optional<ScrMeasurement>(c.scr[i]);
+  });
+  std::size_t exceptions = 0;
+  for (const SE3& T : c.slam) {
+    try {
+      pipeline.addFrame(T);
+    } catch (const std::runtime_error&) {
+      ++exceptions;
+    }
+  }
+  const FusionResult r = pipeline.finish();
+  EXPECT_TRUE(failed_once);
+  EXPECT_EQ(exceptions, 1u);
+  ASSERT_EQ(r.T_world_body.size(), c.slam.size());
+  EXPECT_EQ(r.summary.scr_queries, c.slam.size());
+  std::size_t decided = 0, decided_reference = 0;
+  for (const auto& [name, count] : r.summary.rejections) decided += count;
+  for (const auto& [name, count] : reference.summary.rejections) decided_reference += count;
+  decided += r.summary.scr_priors_inserted;
+  decided_reference += reference.summary.scr_priors_inserted;
+  EXPECT_EQ(decided + 1, decided_reference);
+  EXPECT_NEAR(ate(r.T_world_body, c.gt), ate(reference.T_world_body, c.gt), 0.05);
 }
 
 TEST(FusionPipeline, AnScrPoseThatIsNotFiniteCountsAsMissing) {

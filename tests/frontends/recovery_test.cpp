@@ -8,6 +8,7 @@
 #include <optional>
 #include <random>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "lcl/frontends/fusion_pipeline.hpp"
@@ -87,8 +88,14 @@ FusionConfig shortRecovery(bool enabled) {
   return config;
 }
 
-FusionResult run(const BurstCase& c, const FusionConfig& config) {
+/// `loop`: a loop closure with the true relative pose between these two frames.
+FusionResult run(const BurstCase& c, const FusionConfig& config,
+                 std::optional<std::pair<std::size_t, std::size_t>> loop = std::nullopt) {
   FusionPipeline pipeline = makeFusionPipeline(config, c.source());
+  if (loop) {
+    const auto [i, j] = *loop;
+    pipeline.addLoopClosure(i, j, c.gt[i].between(c.gt[j]), Matrix6::Identity() * 1e4);
+  }
   for (const SE3& T : c.slam) pipeline.addFrame(T);
   return pipeline.finish();
 }
@@ -120,8 +127,9 @@ TEST(Recovery, ATakeOverKeepsThePriorsFromBeforeTheCapture) {
   // rejected. The challenger that replaces it joins after the burst; the priors of frames
   // 0..399 come back with it.
   const BurstCase c(400, 650, 1300, 400);
-  const FusionResult captured = run(c, shortRecovery(false));
-  const FusionResult recovered = run(c, shortRecovery(true));
+  const std::pair<std::size_t, std::size_t> loop{100, 1200};
+  const FusionResult captured = run(c, shortRecovery(false), loop);
+  const FusionResult recovered = run(c, shortRecovery(true), loop);
   ASSERT_EQ(recovered.summary.recoveries.size(), 1u);
   double early_error = 0.0;
   for (std::size_t i = 0; i < 400; ++i) {
@@ -136,6 +144,18 @@ TEST(Recovery, ATakeOverKeepsThePriorsFromBeforeTheCapture) {
   };
   EXPECT_GT(priorsBefore400(captured), 20);
   EXPECT_EQ(priorsBefore400(recovered), priorsBefore400(captured));
+  // The burst's priors, which the captured hypothesis took, are not.
+  auto burstPriors = [](const FusionResult& r) {
+    return std::count_if(r.summary.prior_frames.begin(), r.summary.prior_frames.end(),
+                         [](std::size_t frame) { return frame >= 400 && frame < 650; });
+  };
+  EXPECT_GT(burstPriors(captured), 20);
+  EXPECT_EQ(burstPriors(recovered), 0);
+  // The break is still reported, and the loop closure reaching back before the challenger
+  // joined is applied by the winner.
+  EXPECT_EQ(recovered.summary.odometry_breaks, std::vector<std::size_t>{400});
+  EXPECT_EQ(recovered.summary.loop_closures, 1u);
+  EXPECT_EQ(recovered.summary.loop_closures_unused, 0u);
   EXPECT_LT(c.ate(recovered.T_world_body), 0.5 * c.ate(captured.T_world_body));
   for (std::size_t i = 700; i < c.n; i += 50) {
     EXPECT_LT((recovered.T_world_body[i].translation() - c.gt[i].translation()).norm(), 2.0) << i;
@@ -219,6 +239,11 @@ TEST(Recovery, ValidatesItsParameters) {
   p = RecoveryParams{};
   p.win_margin = -1;
   EXPECT_THROW(p.validate(), InvalidArgument);
+  for (double quantile : {0.0, 1.0, std::nan("")}) {
+    p = RecoveryParams{};
+    p.adopt_quantile = quantile;
+    EXPECT_THROW(p.validate(), InvalidArgument) << quantile;
+  }
 }
 
 }  // namespace

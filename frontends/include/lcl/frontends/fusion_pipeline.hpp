@@ -99,7 +99,9 @@ struct RetractionParams {
 /// of them (only a dense strategy queries that often), a challenger is started: a second
 /// hypothesis with its own smoother and a fresh strategy that joins the stream at the first
 /// frame of that rejected run, its world frame the consensus (anchor.hpp) of the SCR samples
-/// from there on. Both then follow the stream; a challenger's failure (an exception) drops it. The
+/// from there on. Both then follow the stream. An exception of the SCR source passes through
+/// to the caller whichever hypothesis asked; any other failure of a challenger (its update
+/// throws, or taking over the earlier frames does) drops it, and the current one goes on. The
 /// truth recurs after every burst of wrong poses and each burst is a different wrong place, so the
 /// hypothesis that accepts more SCR poses over the next `decision_frames` frames is right: the
 /// challenger replaces the current one if it accepted more than `win_ratio` times as many plus
@@ -225,7 +227,9 @@ class FusionPipeline {
   /// for a pose that is not finite. If the smoother's update throws, the exception passes
   /// through with the smoother as before it: the loop closures of that update are dropped
   /// (`loop_closures_rejected`, logged), and its frames and SCR priors stay queued and go in
-  /// with the next addFrame or finish().
+  /// with the next addFrame or finish(). If the ScrSource throws, the exception passes through
+  /// too: the frame is in, the source is asked for that frame's pose again when it is next
+  /// needed, and the strategy decision that asked is lost.
   void addFrame(const SE3& T_odom_body);
   /// Decides the frames still pending, applies the last factors and returns the result.
   /// Throws lcl::Error if no anchor could be established over the whole stream.
