@@ -7,10 +7,10 @@
 #include <functional>
 #include <limits>
 #include <random>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "failing_source.hpp"
 #include "lcl/frontends/fusion_pipeline.hpp"
 #include "lcl/frontends/strategies/strategy_config.hpp"
 #include "synthetic_stream.hpp"
@@ -284,25 +284,9 @@ TEST(FusionPipeline, AnScrSourceThatThrowsInTheAnchorReplayCostsOneDecision) {
   const Case c = makeCase(600, 300, 15);
   FusionConfig config;
   const FusionResult reference = run(c, config);
-  bool failed_once = false;
-  FusionPipeline pipeline(config.fusion, makeStrategy(config), [&](std::size_t i) {
-    if (i == 50 && !failed_once) {
-      failed_once = true;
-      throw std::runtime_error("localizer crashed");
-    }
-    return std::optional<ScrMeasurement>(c.scr[i]);
-  });
-  std::size_t exceptions = 0;
-  for (const SE3& T : c.slam) {
-    try {
-      pipeline.addFrame(T);
-    } catch (const std::runtime_error&) {
-      ++exceptions;
-    }
-  }
+  FusionPipeline pipeline(config.fusion, makeStrategy(config), testing::failingOnceAt(c.scr, 50));
+  EXPECT_EQ(testing::addFramesCountingFailures(pipeline, c.slam), 1u);
   const FusionResult r = pipeline.finish();
-  EXPECT_TRUE(failed_once);
-  EXPECT_EQ(exceptions, 1u);
   ASSERT_EQ(r.T_world_body.size(), c.slam.size());
   EXPECT_EQ(r.summary.scr_queries, c.slam.size());
   std::size_t decided = 0, decided_reference = 0;

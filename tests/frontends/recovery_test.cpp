@@ -7,10 +7,10 @@
 #include <cmath>
 #include <optional>
 #include <random>
-#include <stdexcept>
 #include <utility>
 #include <vector>
 
+#include "failing_source.hpp"
 #include "lcl/frontends/fusion_pipeline.hpp"
 #include "lcl/frontends/strategies/strategy_config.hpp"
 #include "synthetic_stream.hpp"
@@ -201,24 +201,10 @@ TEST(Recovery, AnScrSourceThatThrowsDuringAChallengeReachesTheCallerAndTheRunGoe
   // the result has every frame, as without the failure.
   const BurstCase c(350, 560);
   const FusionResult reference = run(c, shortRecovery(true));
-  bool failed_once = false;
-  FusionPipeline pipeline = makeFusionPipeline(shortRecovery(true), [&](std::size_t i) {
-    if (i == 470 && !failed_once) {
-      failed_once = true;
-      throw std::runtime_error("localizer crashed");
-    }
-    return std::optional<ScrMeasurement>(c.scr[i]);
-  });
-  std::size_t exceptions = 0;
-  for (const SE3& T : c.slam) {
-    try {
-      pipeline.addFrame(T);
-    } catch (const std::runtime_error&) {
-      ++exceptions;
-    }
-  }
+  FusionPipeline pipeline =
+      makeFusionPipeline(shortRecovery(true), testing::failingOnceAt(c.scr, 470));
+  EXPECT_EQ(testing::addFramesCountingFailures(pipeline, c.slam), 1u);
   const FusionResult result = pipeline.finish();
-  EXPECT_EQ(exceptions, 1u);
   ASSERT_EQ(result.T_world_body.size(), c.n);
   EXPECT_GE(result.summary.challenges, 1u);
   EXPECT_EQ(result.summary.scr_queries, c.n);
