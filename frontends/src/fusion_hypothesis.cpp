@@ -257,10 +257,6 @@ void Hypothesis::handle(const StrategyDecision& decision) {
   } else {
     ++rejections[decision.rejected_by];
     if (decision.scr) rejected_frames.push_back(decision.frame);
-    const auto window = static_cast<std::size_t>(params.recovery.window_frames);
-    while (!rejected_frames.empty() && rejected_frames.front() + window <= decision.frame) {
-      rejected_frames.pop_front();
-    }
   }
 }
 

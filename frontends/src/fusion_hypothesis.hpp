@@ -100,9 +100,8 @@ struct Hypothesis final : FrameAccess {
   std::vector<std::size_t> accepted_frames;
   /// Frame of the newest accepted decision, or of the anchor when none.
   std::size_t last_accepted_frame = 0;
-  /// Frames of the decisions that rejected an SCR pose, newest last: those of the last
-  /// recovery.window_frames frames (pruned here and by the pipeline).
-  std::deque<std::size_t> rejected_frames;
+  /// Frames of the decisions that rejected an SCR pose, in decision order.
+  std::vector<std::size_t> rejected_frames;
 
   FusionParams params;
   Strategy strategy;

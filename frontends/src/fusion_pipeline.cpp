@@ -20,11 +20,10 @@ double msSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-/// SCR poses a hypothesis accepted at frames after `frame`.
-std::size_t acceptedAfter(const Hypothesis& h, std::size_t frame) {
-  return static_cast<std::size_t>(
-      h.accepted_frames.end() -
-      std::upper_bound(h.accepted_frames.begin(), h.accepted_frames.end(), frame));
+/// Entries after `frame` of a list of decided frames in decision order.
+std::size_t countAfter(const std::vector<std::size_t>& frames, std::size_t frame) {
+  return static_cast<std::size_t>(frames.end() -
+                                  std::upper_bound(frames.begin(), frames.end(), frame));
 }
 
 }  // namespace
@@ -34,13 +33,13 @@ struct FusionPipeline::Impl {
   StrategyFactory make_strategy;  // empty: no recovery
   Logger logger;
   detail::ScrCache scr_cache;
-  std::vector<SE3> slam;
   std::vector<detail::PendingLoop> loops;  // every one given, for challengers and take-overs
   std::unique_ptr<Hypothesis> current;
   std::unique_ptr<Hypothesis> challenger;
   std::size_t challenge_frame = 0;  // the newest frame when the challenger was started
   std::size_t challenge_first = 0;  // the first frame the challenger decided
   std::size_t no_challenge_before = 0;
+  bool challenger_checked = false;  // its world frame compared with the current estimate
   std::size_t challenges = 0;
   std::vector<std::size_t> recoveries;
   std::vector<double> frame_ms;
@@ -66,16 +65,12 @@ struct FusionPipeline::Impl {
   /// Starts a challenger when the current hypothesis has rejected the recent SCR poses.
   void maybeChallenge() {
     Hypothesis& h = *current;
-    if (challenger || !h.anchored || h.processed < slam.size()) return;
+    if (challenger || !h.anchored || h.processed < h.slam.size()) return;
     const std::size_t now = h.newest();
     const auto window = static_cast<std::size_t>(params.recovery.window_frames);
-    while (!h.rejected_frames.empty() && h.rejected_frames.front() + window <= now) {
-      h.rejected_frames.pop_front();
-    }
-    if (now < no_challenge_before || now < h.last_accepted_frame + window ||
-        2 * h.rejected_frames.size() < window) {
-      return;
-    }
+    if (now < no_challenge_before || now < h.last_accepted_frame + window) return;
+    const std::size_t rejected = countAfter(h.rejected_frames, now - window);
+    if (2 * rejected < window) return;
     // From the first frame of the rejected run (after the previous challenge's start).
     const std::size_t first =
         std::max(h.last_accepted_frame + 1, challenges == 0 ? 0 : challenge_first + window);
@@ -84,13 +79,14 @@ struct FusionPipeline::Impl {
     challenge_frame = now;
     no_challenge_before = now + window;
     log("frame " + std::to_string(now) + ": no SCR pose accepted since frame " +
-        std::to_string(h.last_accepted_frame) + " and " + std::to_string(h.rejected_frames.size()) +
+        std::to_string(h.last_accepted_frame) + " and " + std::to_string(rejected) +
         " rejected; a challenger estimates the world frame from frame " + std::to_string(first) +
         " on");
     challenger = std::make_unique<Hypothesis>(
         params, make_strategy(), scr_cache, std::nullopt, &logger,
-        std::vector<SE3>(slam.begin(), slam.begin() + static_cast<std::ptrdiff_t>(first)),
+        std::vector<SE3>(h.slam.begin(), h.slam.begin() + static_cast<std::ptrdiff_t>(first)),
         "challenger: ");
+    challenger_checked = false;
     for (const detail::PendingLoop& loop : loops) addLoopTo(*challenger, loop);
     feedChallenger();
   }
@@ -100,12 +96,13 @@ struct FusionPipeline::Impl {
     if (std::min(loop.i, loop.j) >= h.start_frame) h.addLoop(loop);
   }
 
-  /// Gives the challenger the frames it has not had. An exception of the user's SCR source
-  /// passes through (the challenger catches up with the next frame); anything else drops the
-  /// challenger, and the current hypothesis goes on.
+  /// Gives the challenger the frames it has not had (the current hypothesis has them all). An
+  /// exception of the user's SCR source passes through (the challenger catches up with the next
+  /// frame); anything else drops the challenger, and the current hypothesis goes on.
   void feedChallenger() {
     scr_cache.takeSourceFailure();
     try {
+      const std::vector<SE3>& slam = current->slam;
       while (challenger->slam.size() < slam.size()) {
         challenger->addFrame(slam[challenger->slam.size()]);
       }
@@ -154,8 +151,8 @@ struct FusionPipeline::Impl {
       }
       return;
     }
-    if (challenger->processed < slam.size()) return;  // behind after a failed update
-    if (!challenger_checked) {                        // once, when it has a world frame
+    if (challenger->processed < current->slam.size()) return;  // behind after a failure
+    if (!challenger_checked) {                                 // once, when it has a world frame
       challenger_checked = true;
       const std::size_t g = challenger->gauge_frame;
       const SE3 T_current = current->estimate(g);
@@ -168,8 +165,8 @@ struct FusionPipeline::Impl {
         return;
       }
     }
-    const std::size_t a = acceptedAfter(*current, challenge_frame);
-    const std::size_t b = acceptedAfter(*challenger, challenge_frame);
+    const std::size_t a = countAfter(current->accepted_frames, challenge_frame);
+    const std::size_t b = countAfter(challenger->accepted_frames, challenge_frame);
     if (a >= b + static_cast<std::size_t>(r.win_margin)) {
       dropChallenger("the current hypothesis accepted " + std::to_string(a) +
                      " SCR poses since the challenge, the challenger " + std::to_string(b));
@@ -188,7 +185,6 @@ struct FusionPipeline::Impl {
                      std::to_string(a));
     }
   }
-  bool challenger_checked = false;
 };
 
 FusionPipeline::FusionPipeline(const FusionParams& params, StrategyFactory make_strategy,
@@ -233,7 +229,6 @@ void FusionPipeline::addFrame(const SE3& T_odom_body) {
     throw InvalidArgument("FusionPipeline::addFrame: the pose of frame " +
                           std::to_string(s.current->slam.size()) + " is not finite");
   }
-  if (s.recoveryApplies()) s.slam.push_back(T_odom_body);
   s.scr_cache.addFrame();
   struct RecordTime {  // also when the update throws
     std::vector<double>& frame_ms;
@@ -245,10 +240,7 @@ void FusionPipeline::addFrame(const SE3& T_odom_body) {
   if (!s.recoveryApplies()) return;
   if (s.challenger) s.feedChallenger();
   s.judgeChallenge();
-  if (!s.challenger) {
-    s.challenger_checked = false;
-    s.maybeChallenge();
-  }
+  if (!s.challenger) s.maybeChallenge();
 }
 
 FusionResult FusionPipeline::finish() {
