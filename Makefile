@@ -20,10 +20,10 @@ build: configure
 unit-tests: build
 	@ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
-# core, factors, backend and io tests again under AddressSanitizer + UBSan.
+# core, factors, backend, io and frontends tests again under AddressSanitizer + UBSan.
 sanitize: deps
 	@cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLCL_WERROR=ON \
-	  -DLCL_SANITIZE=ON -DLCL_CORE_ONLY=ON >/dev/null
+	  -DLCL_SANITIZE=ON -DLCL_SANITIZER_SUBSET=ON >/dev/null
 	@cmake --build $(ASAN_BUILD) -j $(JOBS)
 	@ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS)
