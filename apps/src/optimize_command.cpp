@@ -6,6 +6,7 @@
 //   4. solve with Gauss-Newton, Levenberg-Marquardt or Ceres, or (--incremental) replay the
 //      graph through the IncrementalSmoother one vertex at a time, as iSAM2 benchmarks do;
 //   5. report on stdout, then write the optional g2o and JSON outputs, both or neither.
+// A solve or replay longer than a second prints a progress line on stderr once a second.
 //
 // Errors are the edges-only objective 0.5 * sum of squared whitened residuals, the anchor
 // excluded (it is reported separately as anchor_error); docs/g2o.md.
@@ -108,9 +109,33 @@ Values initialGuess(const PoseGraphProblem& problem, const OptimizeOptions& opti
   return problem.g2o.values;
 }
 
+/// Whether a progress line is due: one a second, the first a second after construction.
+class ProgressClock {
+ public:
+  bool due() {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_ < std::chrono::seconds(1)) return false;
+    last_ = now;
+    return true;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+/// "lcl optimize: iteration 12, error 3.014876e+04 (8.3 s)" on stderr, once a second.
+backend::IterationCallback iterationProgress() {
+  return [clock = std::make_shared<ProgressClock>()](const backend::IterationProgress& p) {
+    if (!clock->due()) return;
+    std::fprintf(stderr, "lcl optimize: iteration %d, error %.6e (%.1f s)\n", p.iteration, p.error,
+                 p.elapsed_s);
+  };
+}
+
 template <class Params>
 Params withIterations(Params params, const OptimizeOptions& options) {
   if (options.max_iterations > 0) params.max_iterations = options.max_iterations;
+  params.on_iteration = iterationProgress();
   params.validate();
   return params;
 }
@@ -137,8 +162,15 @@ OptimizeReport optimize(const PoseGraphProblem& problem, const OptimizeOptions& 
   report.init_time_s = options.init == "odometry" ? 0.0 : secondsSince(init_start);
   report.initial_error = problem.edges.error(initial);
   if (options.incremental) {
+    ProgressClock clock;
+    const auto start = std::chrono::steady_clock::now();
     backend::ReplayResult replay = backend::replayIncrementally(
-        problem.edges.factors(), initial, {problem.anchor_prior}, smootherParams(options));
+        problem.edges.factors(), initial, {problem.anchor_prior}, smootherParams(options), 0,
+        [&](std::size_t done, std::size_t vertices) {
+          if (!clock.due()) return;
+          std::fprintf(stderr, "lcl optimize: vertex %zu of %zu replayed (%.1f s)\n", done,
+                       vertices, secondsSince(start));
+        });
     report.result.values = std::move(replay.values);
     report.result.summary.iterations = static_cast<int>(replay.update_ms.size());
     report.result.summary.message = "replayed one update per vertex";

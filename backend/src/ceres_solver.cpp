@@ -12,6 +12,7 @@
 
 #include <ceres/ceres.h>
 
+#include <exception>
 #include <string>
 #include <variant>
 #include <vector>
@@ -185,6 +186,35 @@ Termination terminationOf(ceres::TerminationType type) {
   }
 }
 
+/// Passes Ceres' iterations after its iteration 0 to an IterationCallback. An exception of the
+/// callback aborts the solve and is kept for the caller to rethrow (it does not cross Ceres).
+class ProgressRelay final : public ceres::IterationCallback {
+ public:
+  ProgressRelay(const lcl::backend::IterationCallback& on_iteration,
+                const internal::Stopwatch& stopwatch)
+      : on_iteration_(on_iteration), stopwatch_(stopwatch) {}
+
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
+    if (summary.iteration == 0) return ceres::SOLVER_CONTINUE;
+    try {
+      internal::reportIteration(on_iteration_, summary.iteration, summary.cost, stopwatch_);
+    } catch (...) {
+      failure_ = std::current_exception();
+      return ceres::SOLVER_ABORT;
+    }
+    return ceres::SOLVER_CONTINUE;
+  }
+
+  void rethrowFailure() const {
+    if (failure_) std::rethrow_exception(failure_);
+  }
+
+ private:
+  const lcl::backend::IterationCallback& on_iteration_;
+  const internal::Stopwatch& stopwatch_;
+  std::exception_ptr failure_;
+};
+
 }  // namespace
 
 OptimizationResult optimizeCeres(const FactorGraph& graph, const Values& initial,
@@ -236,11 +266,14 @@ OptimizationResult optimizeCeres(const FactorGraph& graph, const Values& initial
   options.num_threads = params.num_threads;
   options.logging_type = ceres::SILENT;
   options.minimizer_progress_to_stdout = false;
+  ProgressRelay progress(params.on_iteration, stopwatch);
+  if (params.on_iteration) options.callbacks.push_back(&progress);
   ceres::Solver::Summary ceres_summary;
   {
     const internal::SerialOpenMpScope serial;  // Ceres factorizes with the same CHOLMOD
     ceres::Solve(options, &problem, &ceres_summary);
   }
+  progress.rethrowFailure();
 
   OptimizationResult result{initial, {}};
   for (std::size_t v = 0; v < keys.size(); ++v) {

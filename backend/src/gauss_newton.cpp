@@ -40,12 +40,14 @@ OptimizationResult optimizeGaussNewton(const FactorGraph& graph, const Values& i
     if (new_error > error) {
       summary.termination = Termination::kNoDecrease;
       summary.message = "the Gauss-Newton step increased the error";
+      internal::reportIteration(params.on_iteration, summary.iterations, error, stopwatch);
       break;
     }
     std::swap(result.values, candidate);
     const bool converged = internal::hasConverged(error, new_error, params.relative_error_tol,
                                                   params.absolute_error_tol);
     error = new_error;
+    internal::reportIteration(params.on_iteration, summary.iterations, error, stopwatch);
     if (converged) {
       summary.termination = Termination::kConverged;
       summary.message = "error decrease below tolerance";

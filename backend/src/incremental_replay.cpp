@@ -8,7 +8,8 @@ namespace lcl::backend {
 
 ReplayResult replayIncrementally(const std::vector<FactorPtr>& factors, const Values& initial,
                                  const std::vector<FactorPtr>& anchor_factors,
-                                 const IncrementalSmootherParams& params, int max_settle_updates) {
+                                 const IncrementalSmootherParams& params, int max_settle_updates,
+                                 const ReplayCallback& on_vertex) {
   const KeyVector keys = initial.keys();
   std::unordered_map<Key, std::size_t> rank;
   for (std::size_t r = 0; r < keys.size(); ++r) rank.emplace(keys[r], r);
@@ -38,6 +39,7 @@ ReplayResult replayIncrementally(const std::vector<FactorPtr>& factors, const Va
     const UpdateResult update = smoother.update(new_factors, new_values);
     result.update_ms.push_back(update.time_s * 1e3);
     result.total_time_s += update.time_s;
+    if (on_vertex) on_vertex(result.update_ms.size(), keys.size());
   };
   for (std::size_t r = 0; r < keys.size(); ++r) {
     const Key key = keys[r];

@@ -81,12 +81,14 @@ OptimizationResult optimizeLevenbergMarquardt(const FactorGraph& graph, const Va
     if (!accepted) {
       summary.termination = Termination::kNoDecrease;
       summary.message = "no step decreased the error up to lambda_max";
+      internal::reportIteration(params.on_iteration, summary.iterations, error, stopwatch);
       break;
     }
     std::swap(result.values, candidate);
     const bool converged = internal::hasConverged(error, new_error, params.relative_error_tol,
                                                   params.absolute_error_tol);
     error = new_error;
+    internal::reportIteration(params.on_iteration, summary.iterations, error, stopwatch);
     if (converged) {
       summary.termination = Termination::kConverged;
       summary.message = "error decrease below tolerance";

@@ -35,4 +35,10 @@ class Stopwatch {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
+/// Calls `on_iteration` (if set) with the iteration just ended.
+inline void reportIteration(const IterationCallback& on_iteration, int iteration, double error,
+                            const Stopwatch& stopwatch) {
+  if (on_iteration) on_iteration(IterationProgress{iteration, error, stopwatch.seconds()});
+}
+
 }  // namespace lcl::backend::internal

@@ -6,6 +6,8 @@
 #include <cmath>
 
 #include <limits>
+#include <stdexcept>
+#include <vector>
 
 #include "bad_factors.hpp"
 #include "lcl/core/exceptions.hpp"
@@ -189,6 +191,81 @@ TEST(LevenbergMarquardt, Sphere2500ReachesGtsamOptimum) {
   // GTSAM 4 LM from the same odometry guess and anchor reaches 675.7425.
   EXPECT_LE(result.summary.final_error, 675.7425 * (1.0 + 1e-4));
   EXPECT_EQ(result.summary.termination, Termination::kConverged) << result.summary.message;
+}
+
+/// Runs `kind` with `on_iteration` set; the default tolerances.
+OptimizationResult solveWithProgress(SolverKind kind, const TestProblem& p,
+                                     const IterationCallback& on_iteration) {
+  switch (kind) {
+    case SolverKind::kGaussNewton: {
+      GaussNewtonParams params;
+      params.on_iteration = on_iteration;
+      return optimizeGaussNewton(p.graph, p.initial, params);
+    }
+    case SolverKind::kLevenbergMarquardt: {
+      LevenbergMarquardtParams params;
+      params.on_iteration = on_iteration;
+      return optimizeLevenbergMarquardt(p.graph, p.initial, params);
+    }
+    default: {
+      CeresParams params;
+      params.on_iteration = on_iteration;
+      return optimizeCeres(p.graph, p.initial, params);
+    }
+  }
+}
+
+TEST(BatchSolverProgress, EveryIterationIsReportedInOrderWithItsError) {
+  const TestProblem p = grid(3, 3, 2, 0.05);
+  for (SolverKind kind :
+       {SolverKind::kGaussNewton, SolverKind::kLevenbergMarquardt, SolverKind::kCeres}) {
+    SCOPED_TRACE(nameOf(kind));
+    std::vector<IterationProgress> reports;
+    const OptimizationResult result =
+        solveWithProgress(kind, p, [&](const IterationProgress& r) { reports.push_back(r); });
+    ASSERT_EQ(static_cast<int>(reports.size()), result.summary.iterations);
+    ASSERT_GE(reports.size(), 2u);
+    for (std::size_t i = 0; i < reports.size(); ++i) {
+      EXPECT_EQ(reports[i].iteration, static_cast<int>(i) + 1);
+      EXPECT_LE(reports[i].error, result.summary.initial_error);
+      EXPECT_GE(reports[i].elapsed_s, i == 0 ? 0.0 : reports[i - 1].elapsed_s);
+      if (i > 0) {
+        EXPECT_LE(reports[i].error, reports[i - 1].error * (1 + 1e-12));
+      }
+    }
+    EXPECT_NEAR(reports.back().error, result.summary.final_error,
+                1e-9 * result.summary.final_error);
+  }
+}
+
+TEST(BatchSolverProgress, AnExceptionOfTheCallbackEndsTheSolveAndReachesTheCaller) {
+  const TestProblem p = grid(3, 3, 2, 0.05);
+  for (SolverKind kind :
+       {SolverKind::kGaussNewton, SolverKind::kLevenbergMarquardt, SolverKind::kCeres}) {
+    SCOPED_TRACE(nameOf(kind));
+    int calls = 0;
+    EXPECT_THROW(solveWithProgress(kind, p,
+                                   [&](const IterationProgress&) {
+                                     ++calls;
+                                     throw std::runtime_error("cancelled");
+                                   }),
+                 std::runtime_error);
+    EXPECT_EQ(calls, 1);
+  }
+}
+
+TEST(ReplayProgress, EveryVertexIsReportedOnceInOrder) {
+  const TestProblem p = noisyLoop(12, 0.01);
+  std::vector<std::size_t> done;
+  std::size_t total = 0;
+  replayIncrementally(p.graph.factors(), p.initial, {}, {}, 0,
+                      [&](std::size_t vertices_done, std::size_t vertices) {
+                        done.push_back(vertices_done);
+                        total = vertices;
+                      });
+  ASSERT_EQ(total, p.initial.size());
+  ASSERT_EQ(done.size(), total);
+  for (std::size_t i = 0; i < done.size(); ++i) EXPECT_EQ(done[i], i + 1);
 }
 
 }  // namespace

@@ -22,6 +22,8 @@ struct CeresParams {
   double parameter_tolerance = 1e-8;
   /// Threads Ceres may use (Jacobian evaluation).
   int num_threads = 1;
+  /// Called after every Ceres iteration after its iteration 0 (none when empty).
+  IterationCallback on_iteration;
   /// Throws InvalidArgument naming the first parameter out of range.
   void validate() const;
 };

@@ -20,6 +20,8 @@ struct GaussNewtonParams {
   double relative_error_tol = 1e-5;
   /// Stop when e_old - e_new (or e_new itself) falls below this.
   double absolute_error_tol = 1e-5;
+  /// Called after every iteration (none when empty).
+  IterationCallback on_iteration;
   /// Throws InvalidArgument unless max_iterations > 0 and both tolerances are >= 0 and finite.
   void validate() const;
 };

@@ -26,6 +26,7 @@
 /// The class is not thread-safe; const methods may be called concurrently with each other.
 
 #include <cstddef>
+#include <functional>
 #include <map>
 #include <memory>
 #include <vector>
@@ -178,6 +179,10 @@ struct ReplayResult {
   bool settled = false;           ///< the estimate stopped moving within `max_settle_updates`
 };
 
+/// Called after each vertex's update of a replay with the vertices replayed so far and in all
+/// (progress output; an exception it throws ends the replay and passes to the caller).
+using ReplayCallback = std::function<void(std::size_t vertices_done, std::size_t vertices)>;
+
 /// Replays a pose graph the way iSAM2 benchmarks do: vertices in increasing key order, one
 /// update() per vertex with every factor whose keys are all known by then; `anchor_factors`
 /// (e.g. a prior on the first vertex) go in with the first vertex they can. A new vertex starts
@@ -193,6 +198,6 @@ struct ReplayResult {
 ReplayResult replayIncrementally(const std::vector<FactorPtr>& factors, const Values& initial,
                                  const std::vector<FactorPtr>& anchor_factors,
                                  const IncrementalSmootherParams& params = {},
-                                 int max_settle_updates = 0);
+                                 int max_settle_updates = 0, const ReplayCallback& on_vertex = {});
 
 }  // namespace lcl::backend

@@ -47,6 +47,8 @@ struct LevenbergMarquardtParams {
   double lambda_max = 1e10;
   Damping damping = Damping::kDiagonal;
   LambdaUpdate lambda_update = LambdaUpdate::kNielsen;
+  /// Called after every iteration (none when empty).
+  IterationCallback on_iteration;
   /// Throws InvalidArgument naming the first parameter out of range.
   void validate() const;
 };

@@ -3,6 +3,7 @@
 /// What a batch solve reports: how it ended, how many iterations it took, the objective
 /// (FactorGraph::error) before and after, and the wall time of the solve itself.
 
+#include <functional>
 #include <string>
 
 #include "lcl/core/values.hpp"
@@ -32,6 +33,18 @@ struct Summary {
   /// Wall time of the solve only (s), excluding the caller's graph construction.
   double solve_time_s = 0.0;
 };
+
+/// What a batch solver tells its `on_iteration` callback after each iteration: progress output
+/// for long solves (`lcl optimize` prints it on stderr).
+struct IterationProgress {
+  int iteration = 0;       ///< 1-based: linearizations (GN/LM) or Ceres iterations so far
+  double error = 0.0;      ///< objective at the values the iteration ended with
+  double elapsed_s = 0.0;  ///< wall time since the solve started
+};
+
+/// Called by the solver's thread after every iteration; an exception it throws ends the solve
+/// and passes to the caller.
+using IterationCallback = std::function<void(const IterationProgress&)>;
 
 struct OptimizationResult {
   /// The optimized values: every key of the initial values.
