@@ -18,11 +18,6 @@ include(cmake/lcl_module.cmake)
 if(LCL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
-  # GCC 12 reports std::function members inside libstdc++'s <regex> as maybe-uninitialized once
-  # the sanitizers' instrumentation is inlined; the warning is off for these builds only.
-  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    add_compile_options(-Wno-maybe-uninitialized)
-  endif()
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

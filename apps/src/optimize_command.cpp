@@ -6,7 +6,7 @@
 //   4. solve with Gauss-Newton, Levenberg-Marquardt or Ceres, or (--incremental) replay the
 //      graph through the IncrementalSmoother one vertex at a time, as iSAM2 benchmarks do;
 //   5. report on stdout, then write the optional g2o and JSON outputs, both or neither.
-// A solve or replay longer than a second prints a progress line on stderr once a second.
+// A solve or replay longer than a second prints progress lines on stderr, at most one a second.
 //
 // Errors are the edges-only objective 0.5 * sum of squared whitened residuals, the anchor
 // excluded (it is reported separately as anchor_error); docs/g2o.md.

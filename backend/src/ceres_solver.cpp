@@ -186,7 +186,8 @@ Termination terminationOf(ceres::TerminationType type) {
   }
 }
 
-/// Passes Ceres' iterations after its iteration 0 to an IterationCallback. An exception of the
+/// Passes Ceres' iterations after its iteration 0 to an IterationCallback, with the cost of the
+/// values kept (after a rejected step Ceres reports the candidate's). An exception of the
 /// callback aborts the solve and is kept for the caller to rethrow (it does not cross Ceres).
 class ProgressRelay final : public ceres::IterationCallback {
  public:
@@ -195,9 +196,10 @@ class ProgressRelay final : public ceres::IterationCallback {
       : on_iteration_(on_iteration), stopwatch_(stopwatch) {}
 
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
+    if (summary.iteration == 0 || summary.step_is_successful) kept_cost_ = summary.cost;
     if (summary.iteration == 0) return ceres::SOLVER_CONTINUE;
     try {
-      internal::reportIteration(on_iteration_, summary.iteration, summary.cost, stopwatch_);
+      internal::reportIteration(on_iteration_, summary.iteration, kept_cost_, stopwatch_);
     } catch (...) {
       failure_ = std::current_exception();
       return ceres::SOLVER_ABORT;
@@ -212,6 +214,7 @@ class ProgressRelay final : public ceres::IterationCallback {
  private:
   const lcl::backend::IterationCallback& on_iteration_;
   const internal::Stopwatch& stopwatch_;
+  double kept_cost_ = 0.0;
   std::exception_ptr failure_;
 };
 

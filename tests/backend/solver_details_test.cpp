@@ -193,58 +193,80 @@ TEST(LevenbergMarquardt, Sphere2500ReachesGtsamOptimum) {
   EXPECT_EQ(result.summary.termination, Termination::kConverged) << result.summary.message;
 }
 
-/// Runs `kind` with `on_iteration` set; the default tolerances.
-OptimizationResult solveWithProgress(SolverKind kind, const TestProblem& p,
+/// Runs the batch solver `kind` with `on_iteration` set and the default tolerances.
+OptimizationResult solveWithProgress(SolverKind kind, const TestProblem& p, const Values& initial,
                                      const IterationCallback& on_iteration) {
   switch (kind) {
     case SolverKind::kGaussNewton: {
       GaussNewtonParams params;
       params.on_iteration = on_iteration;
-      return optimizeGaussNewton(p.graph, p.initial, params);
+      return optimizeGaussNewton(p.graph, initial, params);
     }
     case SolverKind::kLevenbergMarquardt: {
       LevenbergMarquardtParams params;
       params.on_iteration = on_iteration;
-      return optimizeLevenbergMarquardt(p.graph, p.initial, params);
+      return optimizeLevenbergMarquardt(p.graph, initial, params);
     }
-    default: {
+    case SolverKind::kCeres: {
       CeresParams params;
       params.on_iteration = on_iteration;
-      return optimizeCeres(p.graph, p.initial, params);
+      return optimizeCeres(p.graph, initial, params);
     }
+    case SolverKind::kIncremental:
+      break;
   }
+  throw std::logic_error("not a batch solver: " + nameOf(kind));
 }
 
-TEST(BatchSolverProgress, EveryIterationIsReportedInOrderWithItsError) {
-  const TestProblem p = grid(3, 3, 2, 0.05);
-  for (SolverKind kind :
-       {SolverKind::kGaussNewton, SolverKind::kLevenbergMarquardt, SolverKind::kCeres}) {
+constexpr SolverKind kBatchSolvers[] = {SolverKind::kGaussNewton, SolverKind::kLevenbergMarquardt,
+                                        SolverKind::kCeres};
+
+/// r(x) = atan(x - 5) on a Vector1: from x = 0 the Gauss-Newton step overshoots to x = 36 and
+/// raises the error, so the damped solvers reject steps before they reach x = 5.
+class AtanFactor final : public Factor {
+ public:
+  explicit AtanFactor(Key key) : Factor({key}) {}
+  int dim() const override { return 1; }
+  double error(const Values& values) const override {
+    const double r = std::atan(values.at<Vector1>(keys()[0])(0) - 5.0);
+    return 0.5 * r * r;
+  }
+  void linearize(const Values& values, LinearizedFactor& out) const override {
+    const double u = values.at<Vector1>(keys()[0])(0) - 5.0;
+    out.residual = VectorX::Constant(1, std::atan(u));
+    out.jacobians.assign(1, MatrixX::Constant(1, 1, 1.0 / (1.0 + u * u)));
+  }
+};
+
+TEST(BatchSolverProgress, EveryIterationIsReportedInOrderWithTheErrorOfTheValuesKept) {
+  TestProblem p;
+  p.graph.emplace<AtanFactor>(X(0));
+  p.initial.insert(X(0), Vector1(0.0));
+  for (SolverKind kind : kBatchSolvers) {
     SCOPED_TRACE(nameOf(kind));
     std::vector<IterationProgress> reports;
-    const OptimizationResult result =
-        solveWithProgress(kind, p, [&](const IterationProgress& r) { reports.push_back(r); });
+    const OptimizationResult result = solveWithProgress(
+        kind, p, p.initial, [&](const IterationProgress& r) { reports.push_back(r); });
     ASSERT_EQ(static_cast<int>(reports.size()), result.summary.iterations);
-    ASSERT_GE(reports.size(), 2u);
+    ASSERT_GE(reports.size(), 1u);
     for (std::size_t i = 0; i < reports.size(); ++i) {
       EXPECT_EQ(reports[i].iteration, static_cast<int>(i) + 1);
-      EXPECT_LE(reports[i].error, result.summary.initial_error);
+      EXPECT_LE(reports[i].error, result.summary.initial_error * (1 + 1e-12));
+      const double previous = i == 0 ? result.summary.initial_error : reports[i - 1].error;
+      EXPECT_LE(reports[i].error, previous * (1 + 1e-12)) << "iteration " << i + 1;
       EXPECT_GE(reports[i].elapsed_s, i == 0 ? 0.0 : reports[i - 1].elapsed_s);
-      if (i > 0) {
-        EXPECT_LE(reports[i].error, reports[i - 1].error * (1 + 1e-12));
-      }
     }
     EXPECT_NEAR(reports.back().error, result.summary.final_error,
-                1e-9 * result.summary.final_error);
+                1e-9 * result.summary.initial_error);
   }
 }
 
 TEST(BatchSolverProgress, AnExceptionOfTheCallbackEndsTheSolveAndReachesTheCaller) {
   const TestProblem p = grid(3, 3, 2, 0.05);
-  for (SolverKind kind :
-       {SolverKind::kGaussNewton, SolverKind::kLevenbergMarquardt, SolverKind::kCeres}) {
+  for (SolverKind kind : kBatchSolvers) {
     SCOPED_TRACE(nameOf(kind));
     int calls = 0;
-    EXPECT_THROW(solveWithProgress(kind, p,
+    EXPECT_THROW(solveWithProgress(kind, p, p.initial,
                                    [&](const IterationProgress&) {
                                      ++calls;
                                      throw std::runtime_error("cancelled");
@@ -266,6 +288,18 @@ TEST(ReplayProgress, EveryVertexIsReportedOnceInOrder) {
   ASSERT_EQ(total, p.initial.size());
   ASSERT_EQ(done.size(), total);
   for (std::size_t i = 0; i < done.size(); ++i) EXPECT_EQ(done[i], i + 1);
+}
+
+TEST(ReplayProgress, AnExceptionOfTheCallbackEndsTheReplayAndReachesTheCaller) {
+  const TestProblem p = noisyLoop(12, 0.01);
+  std::size_t calls = 0;
+  EXPECT_THROW(replayIncrementally(p.graph.factors(), p.initial, {}, {}, 0,
+                                   [&](std::size_t vertices_done, std::size_t) {
+                                     ++calls;
+                                     if (vertices_done == 3) throw std::runtime_error("cancelled");
+                                   }),
+               std::runtime_error);
+  EXPECT_EQ(calls, 3u);
 }
 
 }  // namespace
