@@ -123,7 +123,7 @@ class ProgressClock {
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
 
-/// "lcl optimize: iteration 12, error 3.014876e+04 (8.3 s)" on stderr, once a second.
+/// "lcl optimize: iteration 12, error 3.014876e+04 (8.3 s)" on stderr, at most once a second.
 backend::IterationCallback iterationProgress() {
   return [clock = std::make_shared<ProgressClock>()](const backend::IterationProgress& p) {
     if (!clock->due()) return;
