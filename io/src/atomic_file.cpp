@@ -3,7 +3,9 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <system_error>
 
 #include "lcl/core/exceptions.hpp"
 
@@ -30,9 +32,39 @@ class TemporaryFileGuard {
   throw Error("cannot " + what + " '" + path + "': " + std::strerror(error));
 }
 
+void writeStream(const std::string& path, const std::function<void(std::ostream&)>& write) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throwIoError("open", path, errno);
+  write(out);
+  out.flush();
+  if (!out) throwIoError("write", path, errno);
+  out.close();
+  if (out.fail()) throwIoError("close", path, errno);
+}
+
 }  // namespace
 
-void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
+OutputTarget resolveOutputTarget(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  const fs::file_status status = fs::status(path, error);  // through symbolic links
+  if (fs::exists(status) && !fs::is_regular_file(status) && !fs::is_directory(status)) {
+    return {path, true};
+  }
+  if (fs::is_symlink(fs::symlink_status(path, error))) {
+    const fs::path resolved = fs::weakly_canonical(path, error);
+    if (!error) return {resolved.string(), false};
+  }
+  return {path, false};
+}
+
+void writeFileAtomically(const std::string& target,
+                         const std::function<void(std::ostream&)>& write) {
+  const auto [path, stream] = resolveOutputTarget(target);
+  if (stream) {
+    writeStream(path, write);
+    return;
+  }
   const std::string tmp_path = path + ".tmp";
   std::ofstream out(tmp_path, std::ios::binary | std::ios::trunc);
   if (!out) throwIoError("create", tmp_path, errno);

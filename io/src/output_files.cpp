@@ -6,9 +6,11 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <system_error>
 
 #include "lcl/core/exceptions.hpp"
+#include "lcl/io/atomic_file.hpp"
 
 namespace lcl::io {
 namespace fs = std::filesystem;
@@ -24,26 +26,48 @@ std::string besideWithPrefix(const std::string& target, const char* prefix) {
   throw Error("cannot " + what + " '" + path + "': " + std::strerror(error) + note);
 }
 
-}  // namespace
-
-OutputFiles::~OutputFiles() {
-  if (committed_) return;
-  for (const Entry& entry : entries_) std::remove(entry.staged.c_str());
+/// A new directory only this process's user can write into, for staging a stream target.
+std::string privateDirectory(const std::string& target) {
+  std::string pattern = (fs::temp_directory_path() / "lcl-staged-XXXXXX").string();
+  if (::mkdtemp(pattern.data()) == nullptr) {
+    throwIoError("create a staging directory for", target, errno);
+  }
+  return pattern;
 }
 
-std::string OutputFiles::stage(const std::string& target) {
+}  // namespace
+
+void OutputFiles::removeStaged() {
+  for (const Entry& entry : entries_) {
+    std::remove(entry.staged.c_str());
+    if (!entry.private_dir.empty()) ::rmdir(entry.private_dir.c_str());
+  }
+}
+
+OutputFiles::~OutputFiles() {
+  if (!committed_) removeStaged();
+}
+
+std::string OutputFiles::stage(const std::string& requested) {
+  const OutputTarget resolved = resolveOutputTarget(requested);
+  const std::string& target = resolved.path;
   std::error_code error;
   const fs::path canonical = fs::weakly_canonical(target, error);
   for (const Entry& other : entries_) {
     if (other.target == target ||
         (!error && fs::weakly_canonical(other.target, error) == canonical)) {
-      throw Error("'" + target + "' is given for two outputs");
+      throw Error("'" + requested + "' is given for two outputs");
     }
   }
   Entry entry;
   entry.target = target;
-  entry.staged = besideWithPrefix(target, ".lcl-staged-");
-  entry.backup = besideWithPrefix(target, ".lcl-previous-");
+  if (resolved.stream) {
+    entry.private_dir = privateDirectory(requested);
+    entry.staged = (fs::path(entry.private_dir) / fs::path(target).filename()).string();
+  } else {
+    entry.staged = besideWithPrefix(target, ".lcl-staged-");
+    entry.backup = besideWithPrefix(target, ".lcl-previous-");
+  }
   entries_.push_back(entry);
   return entry.staged;
 }
@@ -58,7 +82,17 @@ void OutputFiles::commit() {
       throw Error("cannot replace '" + entry.target + "': it is a directory");
     }
   }
-  // Each target is moved aside, then the staged file onto it; a failure undoes the moves made.
+  // Devices, FIFOs and sockets first: writing into them cannot be undone, and a failure there
+  // (a full device) leaves every file as it was.
+  for (const Entry& entry : entries_) {
+    if (entry.private_dir.empty()) continue;
+    std::ifstream in(entry.staged, std::ios::binary);
+    writeFileAtomically(entry.target, [&](std::ostream& os) {
+      if (in.peek() != std::ifstream::traits_type::eof()) os << in.rdbuf();
+    });
+  }
+  // Each file target is moved aside, then the staged file onto it; a failure undoes the moves
+  // made.
   std::vector<bool> had_previous(entries_.size(), false);
   std::size_t done = 0;
   // Returns what it could not put back, for the error message (nothing is lost: a previous
@@ -67,6 +101,7 @@ void OutputFiles::commit() {
     std::string unrestored;
     for (std::size_t k = done + 1; k-- > 0;) {
       const Entry& entry = entries_[k];
+      if (!entry.private_dir.empty()) continue;
       if (k < done) std::rename(entry.target.c_str(), entry.staged.c_str());
       if (had_previous[k] && std::rename(entry.backup.c_str(), entry.target.c_str()) != 0) {
         unrestored += "; the previous '" + entry.target + "' is kept as '" + entry.backup + "'";
@@ -76,6 +111,7 @@ void OutputFiles::commit() {
   };
   for (; done < entries_.size(); ++done) {
     const Entry& entry = entries_[done];
+    if (!entry.private_dir.empty()) continue;
     std::error_code error;
     if (fs::exists(entry.target, error)) {
       if (std::rename(entry.target.c_str(), entry.backup.c_str()) != 0) {
@@ -93,6 +129,7 @@ void OutputFiles::commit() {
   for (std::size_t k = 0; k < entries_.size(); ++k) {
     if (had_previous[k]) std::remove(entries_[k].backup.c_str());
   }
+  removeStaged();  // the stream targets' staged copies (the others were moved)
 }
 
 void prepareOutputDirectory(const std::string& path) {

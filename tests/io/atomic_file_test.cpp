@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 
 #include "lcl/core/exceptions.hpp"
+#include "special_files.hpp"
 #include "temp_dir.hpp"
 
 namespace lcl::io {
@@ -52,6 +54,42 @@ TEST(AtomicFile, ReplacesExistingFile) {
   const std::string path = dir.write("out.txt", "old\n");
   writeFileAtomically(path, [](std::ostream& out) { out << "new\n"; });
   EXPECT_EQ(readText(path), "new\n");
+}
+
+TEST(AtomicFile, ASymbolicLinkIsFollowedAndStays) {
+  const TempDir dir;
+  const std::string real = dir.write("real.json", "old\n");
+  const std::string link = dir.file("link.json");
+  std::filesystem::create_symlink("real.json", link);
+  writeFileAtomically(link, [](std::ostream& out) { out << "new\n"; });
+  EXPECT_TRUE(std::filesystem::is_symlink(link));
+  EXPECT_EQ(readText(real), "new\n");
+  EXPECT_FALSE(std::filesystem::exists(real + ".tmp"));
+}
+
+TEST(AtomicFile, AFifoIsWrittenIntoAndStaysAFifo) {
+  const TempDir dir;
+  const std::string fifo = dir.file("out.json");
+  const testing::FifoReader reader(fifo);
+  ASSERT_TRUE(reader.ok());
+  writeFileAtomically(fifo, [](std::ostream& out) { out << "through the pipe\n"; });
+  EXPECT_EQ(reader.received(), "through the pipe\n");
+  EXPECT_TRUE(std::filesystem::is_fifo(fifo));
+  EXPECT_FALSE(std::filesystem::exists(fifo + ".tmp"));
+}
+
+TEST(AtomicFile, AFullDeviceIsAnErrorNamingItAndStaysADevice) {
+  const TempDir dir;
+  const std::string device = dir.file("full");
+  if (!testing::makeFullDevice(device)) GTEST_SKIP() << "mknod needs root";
+  try {
+    writeFileAtomically(device, [](std::ostream& out) { out << std::string(1 << 16, 'x'); });
+    FAIL() << "expected lcl::Error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(device), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(std::filesystem::is_character_file(device));
+  EXPECT_FALSE(std::filesystem::exists(device + ".tmp"));
 }
 
 }  // namespace

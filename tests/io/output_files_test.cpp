@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "lcl/core/exceptions.hpp"
+#include "special_files.hpp"
 #include "temp_dir.hpp"
 
 namespace lcl::io {
@@ -95,6 +96,62 @@ TEST(OutputFiles, WithoutCommitTheStagedFilesAreRemoved) {
   }
   EXPECT_EQ(readText(a), "old a\n");
   EXPECT_EQ(entryCount(dir.file("")), 1u);
+}
+
+TEST(OutputFiles, ASymbolicLinkTargetStaysAndTheFileItPointsToIsReplaced) {
+  const TempDir dir;
+  const std::string real = dir.write("real.tum", "old\n");
+  const std::string link = dir.file("link.tum");
+  fs::create_symlink("real.tum", link);
+  OutputFiles out;
+  const std::string staged = out.stage(link);
+  EXPECT_EQ(fs::path(staged).extension(), ".tum");
+  writeText(staged, "new\n");
+  out.commit();
+  EXPECT_TRUE(fs::is_symlink(link));
+  EXPECT_EQ(readText(real), "new\n");
+  EXPECT_EQ(entryCount(dir.file("")), 2u);
+}
+
+TEST(OutputFiles, AFifoTargetReceivesTheContentAndStaysAFifo) {
+  const TempDir dir;
+  const std::string fifo = dir.file("metrics.json");
+  const testing::FifoReader reader(fifo);
+  ASSERT_TRUE(reader.ok());
+  const std::string file = dir.file("fused.tum");
+  OutputFiles out;
+  const std::string staged_fifo = out.stage(fifo);
+  EXPECT_NE(fs::path(staged_fifo).parent_path(), fs::path(fifo).parent_path());
+  writeText(staged_fifo, "{}\n");
+  writeText(out.stage(file), "poses\n");
+  out.commit();
+  EXPECT_EQ(reader.received(), "{}\n");
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  EXPECT_EQ(readText(file), "poses\n");
+  EXPECT_FALSE(fs::exists(fs::path(staged_fifo).parent_path()));  // the staging dir is gone
+  EXPECT_EQ(entryCount(dir.file("")), 2u);
+}
+
+TEST(OutputFiles, AFullDeviceTargetFailsBeforeAnyFileIsReplaced) {
+  const TempDir dir;
+  const std::string device = dir.file("full");
+  if (!testing::makeFullDevice(device)) GTEST_SKIP() << "mknod needs root";
+  const std::string a = dir.write("a.txt", "old a\n");
+  std::string staged_device;
+  try {
+    OutputFiles out;
+    writeText(out.stage(a), "new a\n");
+    staged_device = out.stage(device);
+    writeText(staged_device, std::string(1 << 16, 'x'));
+    out.commit();
+    FAIL() << "expected lcl::Error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(device), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(readText(a), "old a\n");
+  EXPECT_EQ(entryCount(dir.file("")), 2u);  // a.txt and the device
+  EXPECT_FALSE(fs::exists(fs::path(staged_device).parent_path()));
+  EXPECT_TRUE(fs::is_character_file(device));
 }
 
 TEST(OutputFiles, PrepareOutputDirectoryCreatesItAndRejectsAFile) {

@@ -3,7 +3,10 @@
 /// Several output files replaced together, all or none: each is first written completely to a
 /// staged path beside its target (same directory, same extension, so writers that pick a format
 /// by extension still work), and commit() moves them into place only once every one exists.
-/// A target replaced before a later move fails gets its previous content back.
+/// A target replaced before a later move fails gets its previous content back. A symbolic
+/// link is followed (the file it points to is replaced); a device, FIFO or socket target is
+/// staged in a private temporary directory and written into first at commit() (what it
+/// received cannot be taken back if a later move fails).
 ///
 ///     OutputFiles out;
 ///     writeTrajectory(out.stage("run/fused.tum"), fused, TrajectoryFormat::kTum);
@@ -22,7 +25,8 @@ class OutputFiles {
   OutputFiles(const OutputFiles&) = delete;
   OutputFiles& operator=(const OutputFiles&) = delete;
 
-  /// The path to write `target`'s new content to: `<dir>/.lcl-staged-<name>`.
+  /// The path to write `target`'s new content to: `<dir>/.lcl-staged-<name>` (beside the file
+  /// a symbolic link points to; for a device, FIFO or socket, in a private temporary directory).
   std::string stage(const std::string& target);
 
   /// Moves every staged file onto its target. Throws lcl::Error naming the path and the
@@ -32,10 +36,12 @@ class OutputFiles {
 
  private:
   struct Entry {
-    std::string target;
+    std::string target;  // resolved: symbolic links followed
     std::string staged;
-    std::string backup;  // the previous target during commit()
+    std::string backup;       // the previous target during commit()
+    std::string private_dir;  // a stream target's staging directory (else empty)
   };
+  void removeStaged();
   std::vector<Entry> entries_;
   bool committed_ = false;
 };
