@@ -50,6 +50,10 @@ void run(const EvalOptions& options) {
   } else if (!estimate.has_real_times || !ground_truth.has_real_times) {
     params.association = eval::Association::kByIndex;
   }
+  if (params.association == eval::Association::kByTime) {
+    requireTimeOverlap(estimate.poses, options.estimate, ground_truth.poses, options.ground_truth,
+                       params.time_association);
+  }
   const eval::Metrics metrics = eval::computeMetrics(estimate.poses, ground_truth.poses, params);
   std::cout << eval::formatMetrics(metrics);
   if (!options.json.empty()) {

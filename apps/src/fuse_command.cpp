@@ -144,7 +144,10 @@ FuseInputs readInputs(const FuseOptions& o) {
                  "time is the one paired\n",
                  o.scr.c_str(), repeated);
   }
-  if (!o.gt.empty()) in.gt = readGroundTruth(o, in.slam);
+  if (!o.gt.empty()) {
+    in.gt = readGroundTruth(o, in.slam);
+    requireTimeOverlap(in.slam, o.slam, *in.gt, o.gt, eval::MetricsParams{}.time_association);
+  }
   if (!o.loops.empty()) {
     in.loops = io::readLoopClosures(o.loops);
     if (T_bodySlam_bodyScr) in.loops = io::applyBodyExtrinsic(in.loops, *T_bodySlam_bodyScr);
@@ -233,7 +236,7 @@ void printTable(const eval::Metrics& scr, const eval::Metrics& slam, const eval:
 void runFuse(const FuseOptions& o) {
   const FuseInputs in = readInputs(o);
   const frontends::FusionConfig config = makeConfig(o);
-  io::prepareOutputDirectory(o.out);  // before the run, not after it
+  io::OutputDirectory out_dir(o.out);  // before the run, not after it
   std::optional<SE3> first;
   if (config.fusion.anchor_mode == frontends::AnchorMode::kGroundTruthFirst) {
     first = groundTruthAtFirstFrame(in);
@@ -331,6 +334,7 @@ void runFuse(const FuseOptions& o) {
   plot.title = std::string("lcl fuse --strategy ") + frontends::toString(config.strategy);
   eval::writeTopViewPlot(outputs.stage((out / "trajectory.png").string()), layers, plot);
   outputs.commit();
+  out_dir.keep();
 }
 
 }  // namespace

@@ -246,7 +246,7 @@ void runSynth(const SynthOptions& o) {
   errors.burst_frames = scr.burst_frames;
   errors.burst_count = scr.burst_count;
 
-  io::prepareOutputDirectory(o.out);
+  io::OutputDirectory out_dir(o.out);
   const std::filesystem::path dir(o.out);
   io::OutputFiles outputs;  // all four files or none
   writeTum(outputs.stage((dir / "gt.tum").string()), gt, o.compact);
@@ -254,6 +254,7 @@ void runSynth(const SynthOptions& o) {
   writeScr(outputs.stage((dir / "scr.tum").string()), scr, o.compact);
   writeCaseYaml(outputs.stage((dir / "case.yaml").string()), o, range, drift, scr_params, errors);
   outputs.commit();
+  out_dir.keep();
 
   std::printf("frames %zu (%zu:%zu), length %.1f m\n", gt.size(), range.begin, range.end,
               errors.length_m);

@@ -1,5 +1,7 @@
 #include "trajectory_input.hpp"
 
+#include <cstdio>
+
 #include "lcl/core/exceptions.hpp"
 
 namespace lcl::apps {
@@ -18,6 +20,29 @@ LoadedTrajectory loadTrajectory(const std::string& path, const std::string& form
   }
   loaded.has_real_times = format_read != io::TrajectoryFormat::kKitti || !times.empty();
   return loaded;
+}
+
+namespace {
+
+std::string timeSpan(const io::Trajectory& poses) {
+  char text[96];
+  std::snprintf(text, sizeof(text), "%.6f..%.6f s", poses.front().t, poses.back().t);
+  return text;
+}
+
+}  // namespace
+
+void requireTimeOverlap(const io::Trajectory& estimate, const std::string& estimate_path,
+                        const io::Trajectory& ground_truth, const std::string& ground_truth_path,
+                        const io::AssociationParams& params) {
+  if (estimate.empty() || ground_truth.empty()) return;  // the readers reject empty files
+  if (!io::associateByTime(io::timesOf(estimate), io::timesOf(ground_truth), params).empty()) {
+    return;
+  }
+  throw InvalidArgument(ground_truth_path + ": no pose within " +
+                        numberForMessage(params.max_time_difference_s) + " s of a pose of " +
+                        estimate_path + " (its times " + timeSpan(ground_truth) + ", theirs " +
+                        timeSpan(estimate) + "): are they stamped on the same time base?");
 }
 
 }  // namespace lcl::apps

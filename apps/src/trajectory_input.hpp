@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "lcl/io/association.hpp"
 #include "lcl/io/trajectory.hpp"
 
 namespace lcl::apps {
@@ -18,5 +19,12 @@ struct LoadedTrajectory {
 /// command-line option in the message).
 LoadedTrajectory loadTrajectory(const std::string& path, const std::string& format,
                                 const std::string& times, const std::string& option);
+
+/// Throws InvalidArgument naming both files and their time spans unless some pose of
+/// `ground_truth` lies within `params.max_time_difference_s` of a pose of `estimate`: checked
+/// before a long run, so that a ground truth on another time base fails at once.
+void requireTimeOverlap(const io::Trajectory& estimate, const std::string& estimate_path,
+                        const io::Trajectory& ground_truth, const std::string& ground_truth_path,
+                        const io::AssociationParams& params);
 
 }  // namespace lcl::apps

@@ -143,4 +143,20 @@ void prepareOutputDirectory(const std::string& path) {
   if (::access(path.c_str(), W_OK | X_OK) != 0) throwIoError("write into", path, errno);
 }
 
+OutputDirectory::OutputDirectory(const std::string& path) {
+  std::error_code error;
+  for (fs::path dir = fs::absolute(path, error).lexically_normal();
+       !error && !dir.empty() && !fs::exists(dir, error); dir = dir.parent_path()) {
+    created_.push_back(dir.string());
+    if (dir == dir.parent_path()) break;
+  }
+  prepareOutputDirectory(path);
+}
+
+OutputDirectory::~OutputDirectory() {
+  if (kept_) return;
+  std::error_code ignored;
+  for (const std::string& dir : created_) fs::remove(dir, ignored);  // only if still empty
+}
+
 }  // namespace lcl::io

@@ -108,6 +108,19 @@ TEST(EvalCommand, BadInputGivesOneLineAndNoJson) {
   EXPECT_EQ(usage.err.rfind("lcl: error: ", 0), 0u) << usage.err;
   EXPECT_EQ(usage.err.find('\n'), usage.err.size() - 1) << usage.err;
   EXPECT_NE(usage.err.find("--align"), std::string::npos) << usage.err;
+
+  const std::string shifted =
+      dir.write("shifted.tum", "1000 0 0 0 0 0 0 1\n1000.1 1 0 0 0 0 0 1\n");
+  const testing::CliRun apart =
+      runLcl(dir, {"eval", "--est", kDemo + "slam.tum", "--gt", shifted, "--json", json});
+  EXPECT_NE(apart.exit_code, 0);
+  EXPECT_EQ(apart.err.rfind("lcl: error: " + shifted + ": no pose within 0.02 s of a pose of " +
+                                kDemo + "slam.tum",
+                            0),
+            0u)
+      << apart.err;
+  EXPECT_EQ(apart.err.find('\n'), apart.err.size() - 1) << apart.err;
+  EXPECT_FALSE(std::filesystem::exists(json));
 }
 
 }  // namespace

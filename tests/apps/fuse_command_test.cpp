@@ -286,6 +286,28 @@ TEST(FuseCommand, ScrOnAnotherTimeBaseIsAnErrorOrANote) {
   quiet("scr2.5hz.tum", 0.4, 100);
 }
 
+TEST(FuseCommand, GroundTruthOnAnotherTimeBaseFailsBeforeTheRun) {
+  const TempDir dir;
+  const std::string slam = dir.write("slam.tum", straightTum());
+  const std::string gt = dir.write("gt.tum", straightTum(1000.0));
+  const FuseRun r = fuse(dir, slam, slam, {"--gt", gt});
+  expectOneErrorLine(r, gt, "no pose within 0.02 s of a pose of " + slam);
+  EXPECT_NE(r.run.err.find("1000.000000..1019.900000 s"), std::string::npos) << r.run.err;
+  EXPECT_FALSE(std::filesystem::exists(r.out_dir));
+}
+
+TEST(FuseCommand, AFailedRunRemovesTheOutputDirectoriesItMade) {
+  const TempDir dir;
+  const std::string slam = dir.write("slam.tum", straightTum());
+  const std::string one_scr_pose = dir.write("scr.tum", "0 0 0 0 0 0 0 1\n");
+  const std::string out = dir.file("new/nested/out");
+  const testing::CliRun run =
+      runLcl(dir, {"fuse", "--slam", slam, "--scr", one_scr_pose, "--out", out});
+  EXPECT_NE(run.exit_code, 0);
+  EXPECT_NE(run.err.find("no anchor"), std::string::npos) << run.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("new"))) << "left behind by the failed run";
+}
+
 // SCR stamped 0.03 s after the SLAM frames: paired only with a wider --scr-max-dt.
 TEST(FuseCommand, ScrStampsOffsetBeyondTheToleranceNeedAWiderScrMaxDt) {
   const TempDir dir;

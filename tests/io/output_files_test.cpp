@@ -167,5 +167,23 @@ TEST(OutputFiles, PrepareOutputDirectoryCreatesItAndRejectsAFile) {
   }
 }
 
+TEST(OutputDirectory, RemovesTheEmptyDirectoriesItMadeUnlessKept) {
+  const TempDir dir;
+  { const OutputDirectory out(dir.file("a/b/c")); }
+  EXPECT_FALSE(fs::exists(dir.file("a")));
+  {
+    OutputDirectory out(dir.file("a/b/c"));
+    out.keep();
+  }
+  EXPECT_TRUE(fs::is_directory(dir.file("a/b/c")));
+  { const OutputDirectory out(dir.file("a/b/c")); }  // existed before: stays
+  EXPECT_TRUE(fs::is_directory(dir.file("a/b/c")));
+  {
+    const OutputDirectory out(dir.file("d/e"));
+    writeText(dir.file("d/e/partial.txt"), "x");  // not empty: stays, with its parent
+  }
+  EXPECT_TRUE(fs::exists(dir.file("d/e/partial.txt")));
+}
+
 }  // namespace
 }  // namespace lcl::io

@@ -50,4 +50,21 @@ class OutputFiles {
 /// can write to, so that a long run fails before it starts. Throws lcl::Error otherwise.
 void prepareOutputDirectory(const std::string& path);
 
+/// prepareOutputDirectory for one run: unless keep() is called (once its outputs are
+/// committed), the directories it created are removed again on destruction if still empty,
+/// so that a failed run leaves no empty directory behind.
+class OutputDirectory {
+ public:
+  explicit OutputDirectory(const std::string& path);
+  ~OutputDirectory();
+  OutputDirectory(const OutputDirectory&) = delete;
+  OutputDirectory& operator=(const OutputDirectory&) = delete;
+
+  void keep() { kept_ = true; }
+
+ private:
+  std::vector<std::string> created_;  // deepest first
+  bool kept_ = false;
+};
+
 }  // namespace lcl::io
