@@ -17,6 +17,7 @@
 
 #include "lcl/core/exceptions.hpp"
 #include "lcl/io/g2o.hpp"
+#include "trajectory_parsing.hpp"
 
 namespace lcl::io {
 namespace {
@@ -110,6 +111,10 @@ class LineParser {
   /// `x y z qx qy qz qw` starting at `field`; the quaternion is normalized.
   SE3 pose(std::size_t field) const {
     const Vector3 t(number(field), number(field + 1), number(field + 2));
+    if (!(t.cwiseAbs().maxCoeff() <= detail::kMaxCoordinateM)) {
+      fail("position (" + numberForMessage(t.x()) + ", " + numberForMessage(t.y()) + ", " +
+           numberForMessage(t.z()) + ") is beyond 1e8: corrupt input?");
+    }
     Eigen::Quaterniond q(number(field + 6), number(field + 3), number(field + 4),
                          number(field + 5));
     const double norm = q.norm();
