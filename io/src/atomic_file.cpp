@@ -1,10 +1,14 @@
 #include "lcl/io/atomic_file.hpp"
 
+#include <unistd.h>
+
 #include <cerrno>
+#include <charconv>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <system_error>
 
 #include "lcl/core/exceptions.hpp"
@@ -42,26 +46,71 @@ void writeStream(const std::string& path, const std::function<void(std::ostream&
   if (out.fail()) throwIoError("close", path, errno);
 }
 
+/// N for /dev/stdout (1), /dev/stderr (2), /dev/fd/N and /proc/self/fd/N; else -1.
+int inheritedDescriptor(const std::string& path) {
+  if (path == "/dev/stdout") return 1;
+  if (path == "/dev/stderr") return 2;
+  for (const char* prefix : {"/dev/fd/", "/proc/self/fd/"}) {
+    const std::size_t n = std::strlen(prefix);
+    if (path.size() <= n || path.compare(0, n, prefix) != 0) continue;
+    int descriptor = 0;
+    const char* end = path.data() + path.size();
+    const auto [rest, failure] = std::from_chars(path.data() + n, end, descriptor);
+    if (failure == std::errc() && rest == end) return descriptor;
+  }
+  return -1;
+}
+
+/// The whole content, then one write loop into the open `descriptor` (named `path`).
+void writeDescriptor(int descriptor, const std::string& path,
+                     const std::function<void(std::ostream&)>& write) {
+  std::ostringstream buffer;
+  write(buffer);
+  const std::string text = buffer.str();
+  std::fflush(nullptr);  // what the program printed before comes first (std::cout included)
+  for (std::size_t done = 0; done < text.size();) {
+    const ssize_t n = ::write(descriptor, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throwIoError("write", path, errno);
+    done += static_cast<std::size_t>(n);
+  }
+}
+
 }  // namespace
 
 OutputTarget resolveOutputTarget(const std::string& path) {
   namespace fs = std::filesystem;
+  // Follows the links one at a time: /dev/stdout -> /proc/self/fd/1 is an open descriptor of
+  // this process (written as it is, not reopened, so `>> log` keeps appending), and a dangling
+  // link names the file to create.
+  fs::path current(path);
+  for (int hop = 0; hop < 40; ++hop) {
+    if (const int descriptor = inheritedDescriptor(current.string()); descriptor >= 0) {
+      return {path, true, descriptor};
+    }
+    std::error_code error;
+    if (!fs::is_symlink(fs::symlink_status(current, error))) break;
+    const fs::path next = fs::read_symlink(current, error);
+    if (error) break;
+    current = next.is_absolute() ? next : current.parent_path() / next;
+  }
   std::error_code error;
-  const fs::file_status status = fs::status(path, error);  // through symbolic links
+  const fs::file_status status = fs::status(current, error);
   if (fs::exists(status) && !fs::is_regular_file(status) && !fs::is_directory(status)) {
-    return {path, true};
+    return {current.string(), true};
   }
-  if (fs::is_symlink(fs::symlink_status(path, error))) {
-    const fs::path resolved = fs::weakly_canonical(path, error);
-    if (!error) return {resolved.string(), false};
-  }
-  return {path, false};
+  return {current.string(), false};
 }
 
 void writeFileAtomically(const std::string& target,
                          const std::function<void(std::ostream&)>& write) {
-  const auto [path, stream] = resolveOutputTarget(target);
-  if (stream) {
+  const OutputTarget resolved = resolveOutputTarget(target);
+  const std::string& path = resolved.path;
+  if (resolved.descriptor >= 0) {
+    writeDescriptor(resolved.descriptor, path, write);
+    return;
+  }
+  if (resolved.stream) {
     writeStream(path, write);
     return;
   }

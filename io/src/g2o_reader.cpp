@@ -112,8 +112,8 @@ class LineParser {
   SE3 pose(std::size_t field) const {
     const Vector3 t(number(field), number(field + 1), number(field + 2));
     if (!(t.cwiseAbs().maxCoeff() <= detail::kMaxCoordinateM)) {
-      fail("position (" + numberForMessage(t.x()) + ", " + numberForMessage(t.y()) + ", " +
-           numberForMessage(t.z()) + ") is beyond 1e8: corrupt input?");
+      fail("translation (" + numberForMessage(t.x()) + ", " + numberForMessage(t.y()) + ", " +
+           numberForMessage(t.z()) + ") is beyond 1e8 m: corrupt input?");
     }
     Eigen::Quaterniond q(number(field + 6), number(field + 3), number(field + 4),
                          number(field + 5));

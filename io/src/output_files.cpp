@@ -51,12 +51,17 @@ OutputFiles::~OutputFiles() {
 std::string OutputFiles::stage(const std::string& requested) {
   const OutputTarget resolved = resolveOutputTarget(requested);
   const std::string& target = resolved.path;
-  std::error_code error;
-  const fs::path canonical = fs::weakly_canonical(target, error);
-  for (const Entry& other : entries_) {
-    if (other.target == target ||
-        (!error && fs::weakly_canonical(other.target, error) == canonical)) {
-      throw Error("'" + requested + "' is given for two outputs");
+  if (!resolved.stream) {  // two outputs into one terminal or pipe are fine, into one file not
+    std::error_code error;
+    const fs::path canonical = fs::weakly_canonical(target, error);
+    for (const Entry& other : entries_) {
+      std::error_code other_error;
+      if (other.private_dir.empty() &&
+          (other.target == target ||
+           (!error && fs::weakly_canonical(other.target, other_error) == canonical &&
+            !other_error))) {
+        throw Error("'" + requested + "' is given for two outputs");
+      }
     }
   }
   Entry entry;
@@ -87,6 +92,7 @@ void OutputFiles::commit() {
   for (const Entry& entry : entries_) {
     if (entry.private_dir.empty()) continue;
     std::ifstream in(entry.staged, std::ios::binary);
+    if (!in) throwIoError("read", entry.staged, errno);
     writeFileAtomically(entry.target, [&](std::ostream& os) {
       if (in.peek() != std::ifstream::traits_type::eof()) os << in.rdbuf();
     });
@@ -144,19 +150,28 @@ void prepareOutputDirectory(const std::string& path) {
 }
 
 OutputDirectory::OutputDirectory(const std::string& path) {
-  std::error_code error;
-  for (fs::path dir = fs::absolute(path, error).lexically_normal();
-       !error && !dir.empty() && !fs::exists(dir, error); dir = dir.parent_path()) {
-    created_.push_back(dir.string());
-    if (dir == dir.parent_path()) break;
+  // Every prefix of the path as given that does not exist yet is made by create_directories.
+  fs::path prefix;
+  for (const fs::path& component : fs::path(path)) {
+    prefix /= component;
+    std::error_code error;
+    if (component == "." || component == ".." || fs::exists(prefix, error)) continue;
+    created_.insert(created_.begin(), prefix.string());  // deepest first
   }
-  prepareOutputDirectory(path);
+  try {
+    prepareOutputDirectory(path);
+  } catch (...) {
+    removeCreated();
+    throw;
+  }
 }
 
 OutputDirectory::~OutputDirectory() {
-  if (kept_) return;
-  std::error_code ignored;
-  for (const std::string& dir : created_) fs::remove(dir, ignored);  // only if still empty
+  if (!kept_) removeCreated();
+}
+
+void OutputDirectory::removeCreated() const {
+  for (const std::string& dir : created_) ::rmdir(dir.c_str());  // only directories, if empty
 }
 
 }  // namespace lcl::io

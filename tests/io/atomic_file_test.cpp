@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -90,6 +94,41 @@ TEST(AtomicFile, AFullDeviceIsAnErrorNamingItAndStaysADevice) {
   }
   EXPECT_TRUE(std::filesystem::is_character_file(device));
   EXPECT_FALSE(std::filesystem::exists(device + ".tmp"));
+}
+
+TEST(AtomicFile, ADanglingLinkStaysAndTheFileItNamesIsCreated) {
+  const TempDir dir;
+  const std::string link = dir.file("link.json");
+  std::filesystem::create_symlink("missing.json", link);
+  writeFileAtomically(link, [](std::ostream& out) { out << "made\n"; });
+  EXPECT_TRUE(std::filesystem::is_symlink(link));
+  EXPECT_EQ(readText(dir.file("missing.json")), "made\n");
+}
+
+// `--json /dev/stdout >> log`: the descriptor is written as it is, appending; the log stays.
+TEST(AtomicFile, AnOpenDescriptorIsWrittenWhereItStands) {
+  const TempDir dir;
+  const std::string log = dir.write("log.txt", "before\n");
+  const int fd = ::open(log.c_str(), O_WRONLY | O_APPEND);
+  ASSERT_GE(fd, 0);
+  const std::string through_proc = "/proc/self/fd/" + std::to_string(fd);
+  const std::string link = dir.file("stdout-like");
+  std::filesystem::create_symlink(through_proc, link);
+  const auto inode = [&] {
+    struct stat st {};
+    return ::stat(log.c_str(), &st) == 0 ? st.st_ino : 0;
+  };
+  const auto inode_before = inode();
+  writeFileAtomically(link, [](std::ostream& out) { out << "json\n"; });
+  writeFileAtomically("/dev/fd/" + std::to_string(fd), [](std::ostream& out) { out << "more\n"; });
+  ASSERT_EQ(::write(fd, "after\n", 6), 6);
+  ::close(fd);
+  EXPECT_EQ(readText(log), "before\njson\nmore\nafter\n");
+  EXPECT_EQ(inode(), inode_before);  // the same file, not a new one renamed onto it
+  EXPECT_TRUE(std::filesystem::is_symlink(link));
+  EXPECT_EQ(resolveOutputTarget("/dev/stdout").descriptor, 1);
+  EXPECT_EQ(resolveOutputTarget("/dev/stderr").descriptor, 2);
+  EXPECT_EQ(resolveOutputTarget(log).descriptor, -1);
 }
 
 }  // namespace

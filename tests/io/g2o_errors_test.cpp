@@ -74,7 +74,7 @@ INSTANTIATE_TEST_SUITE_P(
             3, "field 10: non-finite value 'inf'"},
         MalformedCase{"PositionBeyondAnyMap",
                       std::string(kVertex0) + "VERTEX_SE3:QUAT 1 1e9 0 0 0 0 0 1\n", 2,
-                      "position (1e+09, 0, 0) is beyond 1e8: corrupt input?"},
+                      "translation (1e+09, 0, 0) is beyond 1e8 m: corrupt input?"},
         MalformedCase{"EdgeTranslationBeyondAnyMap",
                       std::string(kVertex0) + kVertex1 + edge("0 1", "0 0 -2e300 0 0 0 1"), 3,
                       "is beyond 1e8"},

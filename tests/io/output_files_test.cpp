@@ -183,6 +183,23 @@ TEST(OutputDirectory, RemovesTheEmptyDirectoriesItMadeUnlessKept) {
     writeText(dir.file("d/e/partial.txt"), "x");  // not empty: stays, with its parent
   }
   EXPECT_TRUE(fs::exists(dir.file("d/e/partial.txt")));
+  { const OutputDirectory out(dir.file("f/g/../h")); }  // create_directories makes f/g too
+  EXPECT_FALSE(fs::exists(dir.file("f")));
+  const std::string file = dir.write("plain", "x");
+  EXPECT_THROW(OutputDirectory(dir.file("i/j/../../plain/k")), Error);  // through a file
+  EXPECT_FALSE(fs::exists(dir.file("i")));
+}
+
+TEST(OutputFiles, TwoOutputsIntoOnePipeAreWrittenInOrder) {
+  const TempDir dir;
+  const std::string fifo = dir.file("pipe");
+  const testing::FifoReader reader(fifo);
+  ASSERT_TRUE(reader.ok());
+  OutputFiles out;
+  writeText(out.stage(fifo), "first\n");
+  writeText(out.stage(fifo), "second\n");
+  out.commit();
+  EXPECT_EQ(reader.received(), "first\nsecond\n");
 }
 
 }  // namespace

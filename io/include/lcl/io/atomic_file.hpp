@@ -6,9 +6,11 @@
 /// exception thrown by the caller's writer, the temporary file is removed and an existing
 /// file at `path` is left untouched.
 ///
-/// A symbolic link is followed: the file it points to is replaced and the link stays. A
-/// device, FIFO or socket (`--json /dev/stdout`, a named pipe) is written into directly, since
-/// renaming onto it would replace the node itself.
+/// A symbolic link is followed, hop by hop: the file it points to is replaced (or created, for a
+/// dangling link) and the link stays. /dev/stdout, /dev/stderr, /dev/fd/N and /proc/self/fd/N
+/// are this process's open descriptors and are written into as they are (a redirection to a
+/// file, `>> log`, keeps its position). Another device or a FIFO (a named pipe) is opened and
+/// written into, since renaming onto it would replace the node itself; a socket cannot be opened.
 
 #include <functional>
 #include <ostream>
@@ -16,11 +18,13 @@
 
 namespace lcl::io {
 
-/// Where writing `path` goes: `path` itself, the file a symbolic link at `path` points to,
-/// or, with `stream` set, a device, FIFO or socket to write into directly.
+/// Where writing `path` goes: `path` itself or the file its symbolic links lead to, or, with
+/// `stream` set, something to write into directly: an open descriptor of this process
+/// (`descriptor` >= 0) or a device or FIFO at `path`.
 struct OutputTarget {
   std::string path;
   bool stream = false;
+  int descriptor = -1;
 };
 OutputTarget resolveOutputTarget(const std::string& path);
 

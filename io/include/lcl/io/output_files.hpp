@@ -4,7 +4,7 @@
 /// staged path beside its target (same directory, same extension, so writers that pick a format
 /// by extension still work), and commit() moves them into place only once every one exists.
 /// A target replaced before a later move fails gets its previous content back. A symbolic
-/// link is followed (the file it points to is replaced); a device, FIFO or socket target is
+/// link is followed (the file it points to is replaced); an open descriptor, device or FIFO is
 /// staged in a private temporary directory and written into first at commit() (what it
 /// received cannot be taken back if a later move fails).
 ///
@@ -63,6 +63,7 @@ class OutputDirectory {
   void keep() { kept_ = true; }
 
  private:
+  void removeCreated() const;
   std::vector<std::string> created_;  // deepest first
   bool kept_ = false;
 };
