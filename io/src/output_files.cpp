@@ -68,7 +68,8 @@ std::string OutputFiles::stage(const std::string& requested) {
   entry.target = target;
   if (resolved.stream) {
     entry.private_dir = privateDirectory(requested);
-    entry.staged = (fs::path(entry.private_dir) / fs::path(target).filename()).string();
+    // Named as requested: a writer that picks the format by extension sees the one asked for.
+    entry.staged = (fs::path(entry.private_dir) / fs::path(requested).filename()).string();
   } else {
     entry.staged = besideWithPrefix(target, ".lcl-staged-");
     entry.backup = besideWithPrefix(target, ".lcl-previous-");
@@ -87,8 +88,8 @@ void OutputFiles::commit() {
       throw Error("cannot replace '" + entry.target + "': it is a directory");
     }
   }
-  // Devices, FIFOs and sockets first: writing into them cannot be undone, and a failure there
-  // (a full device) leaves every file as it was.
+  // Open descriptors, devices and FIFOs first: writing into them cannot be undone, and a failure
+  // there (a full device) leaves every file as it was.
   for (const Entry& entry : entries_) {
     if (entry.private_dir.empty()) continue;
     std::ifstream in(entry.staged, std::ios::binary);

@@ -120,8 +120,11 @@ TEST(OutputFiles, AFifoTargetReceivesTheContentAndStaysAFifo) {
   ASSERT_TRUE(reader.ok());
   const std::string file = dir.file("fused.tum");
   OutputFiles out;
-  const std::string staged_fifo = out.stage(fifo);
+  const std::string link = dir.file("metrics-link.json");
+  fs::create_symlink(fifo, link);
+  const std::string staged_fifo = out.stage(link);
   EXPECT_NE(fs::path(staged_fifo).parent_path(), fs::path(fifo).parent_path());
+  EXPECT_EQ(fs::path(staged_fifo).filename(), "metrics-link.json");
   writeText(staged_fifo, "{}\n");
   writeText(out.stage(file), "poses\n");
   out.commit();
@@ -129,7 +132,7 @@ TEST(OutputFiles, AFifoTargetReceivesTheContentAndStaysAFifo) {
   EXPECT_TRUE(fs::is_fifo(fifo));
   EXPECT_EQ(readText(file), "poses\n");
   EXPECT_FALSE(fs::exists(fs::path(staged_fifo).parent_path()));  // the staging dir is gone
-  EXPECT_EQ(entryCount(dir.file("")), 2u);
+  EXPECT_EQ(entryCount(dir.file("")), 3u);  // the FIFO, its link and fused.tum
 }
 
 TEST(OutputFiles, AFullDeviceTargetFailsBeforeAnyFileIsReplaced) {
