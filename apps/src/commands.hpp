@@ -46,6 +46,16 @@ inline CLI::Validator positiveFiniteNumber() {
       "NUM>0");
 }
 
+/// An output path option that must not be empty ("must be a path, got ''"); an empty value
+/// would silently write nothing.
+inline CLI::Validator nonEmptyPath() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        return text.empty() ? std::string("must be a path, got ''") : std::string();
+      },
+      "PATH");
+}
+
 void addOptimizeCommand(CLI::App& app);
 void addFuseCommand(CLI::App& app);
 void addEvalCommand(CLI::App& app);

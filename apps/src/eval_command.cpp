@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "lcl/eval/metrics.hpp"
+#include "lcl/io/atomic_file.hpp"
 #include "lcl/io/extrinsics.hpp"
 #include "lcl/io/trajectory.hpp"
 #include "trajectory_input.hpp"
@@ -33,6 +34,7 @@ struct EvalOptions {
 };
 
 void run(const EvalOptions& options) {
+  if (!options.json.empty()) io::checkOutputPath(options.json);
   LoadedTrajectory estimate = loadTrajectory(options.estimate, options.estimate_format,
                                              options.estimate_times, "--est-times");
   if (!options.body_extrinsic.empty()) {
@@ -89,7 +91,8 @@ void addEvalCommand(CLI::App& app) {
   cmd->add_option("--body-extrinsic", options->body_extrinsic,
                   "pose of the ground truth's body in the estimate's body, 'tx ty tz qx qy qz "
                   "qw' or nclt-pin-slam: the estimate is moved into the ground truth's body");
-  cmd->add_option("--json", options->json, "also write the metrics to this JSON file");
+  cmd->add_option("--json", options->json, "also write the metrics to this JSON file")
+      ->check(nonEmptyPath());
   cmd->callback([options] { run(*options); });
 }
 

@@ -368,7 +368,7 @@ void addFuseCommand(CLI::App& app) {
   cmd->add_option("--scr-max-dt", options->scr_max_dt_s,
                   "largest |t_SCR - t_SLAM| (s) that pairs an SCR pose with a frame (0.02)")
       ->check(positiveFiniteNumber());
-  cmd->add_option("--out", options->out, "output folder")->required();
+  cmd->add_option("--out", options->out, "output folder")->required()->check(nonEmptyPath());
   cmd->callback([options] { runFuse(*options); });
 }
 

@@ -277,6 +277,9 @@ void writeJson(const std::string& path, const PoseGraphProblem& problem,
 }
 
 void runOptimize(const OptimizeOptions& options) {
+  for (const std::string& path : {options.output, options.json}) {
+    if (!path.empty()) io::checkOutputPath(path);  // before the solve, not after it
+  }
   const PoseGraphProblem problem = loadProblem(options);
   const OptimizeReport report = optimize(problem, options);
   printSummary(problem, options, report);
@@ -295,11 +298,12 @@ void addOptimizeCommand(CLI::App& app) {
   CLI::App* command = app.add_subcommand("optimize", "Pose-graph optimization of a g2o file");
   command->add_option("--input", options->input, "g2o file (VERTEX_SE3:QUAT / EDGE_SE3:QUAT)")
       ->required();
-  command->add_option("--output", options->output, "write the optimized graph here (g2o)");
+  command->add_option("--output", options->output, "write the optimized graph here (g2o)")
+      ->check(nonEmptyPath());
   CLI::Option* solver = command->add_option("--solver", options->solver, "gn, lm or ceres")
                             ->check(CLI::IsMember({"gn", "lm", "ceres"}))
                             ->capture_default_str();
-  command->add_option("--json", options->json, "write a JSON summary here");
+  command->add_option("--json", options->json, "write a JSON summary here")->check(nonEmptyPath());
   command->add_option("--init", options->init, "initial guess: odometry (the file's) or chordal")
       ->check(CLI::IsMember({"odometry", "chordal"}))
       ->capture_default_str();

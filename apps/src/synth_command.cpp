@@ -299,7 +299,7 @@ void addSynthCommand(CLI::App& app) {
           },
           "UINT64"));
   command->add_option("--frames", options->frames, "frames a:b (half-open) of the ground truth");
-  command->add_option("--out", options->out, "output directory")->required();
+  command->add_option("--out", options->out, "output directory")->required()->check(nonEmptyPath());
   command->add_flag("--compact", options->compact,
                     "round to 1 mm and 1e-7 (quaternions) for small bundled files");
   command->callback([options] { runSynth(*options); });

@@ -102,6 +102,20 @@ OutputTarget resolveOutputTarget(const std::string& path) {
   return {current.string(), false};
 }
 
+void checkOutputPath(const std::string& path) {
+  namespace fs = std::filesystem;
+  const OutputTarget resolved = resolveOutputTarget(path);
+  if (resolved.stream) return;
+  const fs::path file(resolved.path);
+  std::error_code ignored;
+  if (fs::is_directory(file, ignored)) throw Error("cannot write '" + path + "': a directory");
+  const fs::path dir = file.has_parent_path() ? file.parent_path() : fs::path(".");
+  if (::access(dir.c_str(), W_OK | X_OK) != 0) {
+    throw Error("cannot write '" + path + "': " + std::strerror(errno) + " (its directory '" +
+                dir.string() + "')");
+  }
+}
+
 void writeFileAtomically(const std::string& target,
                          const std::function<void(std::ostream&)>& write) {
   const OutputTarget resolved = resolveOutputTarget(target);

@@ -85,6 +85,21 @@ TEST(OptimizeCommand, UnknownSolverIsRejected) {
   EXPECT_NE(run.err.find("sgd"), std::string::npos) << run.err;
 }
 
+TEST(OptimizeCommand, AnOutputThatCannotBeWrittenFailsBeforeTheSolve) {
+  const TempDir dir;
+  const std::string missing_dir = dir.file("no_such_dir/out.g2o");
+  const testing::CliRun unwritable =
+      runLcl(dir, {"optimize", "--input", kPose3Example, "--output", missing_dir});
+  expectOneErrorLine(unwritable, "cannot write '" + missing_dir + "'");
+  EXPECT_TRUE(unwritable.out.empty()) << "solved first:\n" << unwritable.out;
+  const testing::CliRun into_a_directory =
+      runLcl(dir, {"optimize", "--input", kPose3Example, "--json", dir.file("")});
+  expectOneErrorLine(into_a_directory, "cannot write '" + dir.file("") + "': a directory");
+  const testing::CliRun empty = runLcl(dir, {"optimize", "--input", kPose3Example, "--json", ""});
+  EXPECT_EQ(empty.exit_code, 2);
+  EXPECT_NE(empty.err.find("--json: must be a path, got ''"), std::string::npos) << empty.err;
+}
+
 struct SolverCase {
   const char* solver;
   const char* init;

@@ -28,6 +28,11 @@ struct OutputTarget {
 };
 OutputTarget resolveOutputTarget(const std::string& path);
 
+/// Throws lcl::Error naming `path` unless an output can go there: a stream target, or a file
+/// (not a directory) in a directory this process may write into. For a command to check its
+/// output paths before a long run rather than after it.
+void checkOutputPath(const std::string& path);
+
 /// Calls `write` on a stream to `<path>.tmp`, then renames it to `path` (a stream target of
 /// resolveOutputTarget is written directly). Throws lcl::Error
 /// naming the path and the system's reason if the file cannot be created, written or renamed;
