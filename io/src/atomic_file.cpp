@@ -36,9 +36,9 @@ class TemporaryFileGuard {
   throw Error("cannot " + what + " '" + path + "': " + std::strerror(error));
 }
 
-void writeStream(const std::string& path, const std::function<void(std::ostream&)>& write) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throwIoError("open", path, errno);
+/// Calls `write` on the opened `out` (the file at `path`), then flushes and closes it.
+void writeAndClose(std::ofstream& out, const std::string& path,
+                   const std::function<void(std::ostream&)>& write) {
   write(out);
   out.flush();
   if (!out) throwIoError("write", path, errno);
@@ -125,19 +125,16 @@ void writeFileAtomically(const std::string& target,
     return;
   }
   if (resolved.stream) {
-    writeStream(path, write);
+    std::ofstream out(path, std::ios::binary);
+    if (!out) throwIoError("open", path, errno);
+    writeAndClose(out, path, write);
     return;
   }
   const std::string tmp_path = path + ".tmp";
   std::ofstream out(tmp_path, std::ios::binary | std::ios::trunc);
   if (!out) throwIoError("create", tmp_path, errno);
   TemporaryFileGuard guard(tmp_path);
-
-  write(out);
-  out.flush();
-  if (!out) throwIoError("write", tmp_path, errno);
-  out.close();
-  if (out.fail()) throwIoError("close", tmp_path, errno);
+  writeAndClose(out, tmp_path, write);
 
   if (std::rename(tmp_path.c_str(), path.c_str()) != 0) throwIoError("rename onto", path, errno);
   guard.release();
