@@ -2,6 +2,7 @@
 # Units: metres, radians, frames. `lcl fuse --strategy/--interval/--anchor/--no-gate` override.
 strategy: dense            # dense | interval | turning | uncertainty | none
 scr_retry_frames: 10       # a selected frame without an SCR pose passes to the next ones (0: dropped)
+max_query_fraction: 0      # beyond the paper: SCR queried on at most this fraction of the frames so far (0: no budget)
 
 odometry:                  # BetweenFactor noise per frame, [omega; v] tangent (SiMpLE's)
   rotation_sigma_rad: 0.0015
@@ -41,6 +42,7 @@ turning:                   # paper eq. (1), Table 3 first configuration
   keyframe_win_len: 30
   angle_thresh_rad: 1.0
   post_turn_skip_frames: 100
+  refine_window_len: 1     # window_mean over the key frame alone: the paper counts one SCR pose per key frame
 
 uncertainty:               # beyond the paper
   sigma_budget_m: 0.8

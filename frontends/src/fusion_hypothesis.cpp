@@ -28,14 +28,23 @@ constexpr std::size_t kNewestMarginalProxyFrames = 50;
 
 }  // namespace
 
-ScrCache::ScrCache(ScrSource source, const Logger* logger)
-    : source_(std::move(source)), logger_(logger) {
+ScrCache::ScrCache(ScrSource source, const Logger* logger, double max_query_fraction)
+    : source_(std::move(source)), logger_(logger), max_query_fraction_(max_query_fraction) {
   if (!source_) throw InvalidArgument("FusionPipeline: scr_source is empty");
 }
 
-const std::optional<ScrMeasurement>& ScrCache::get(std::size_t i) {
+bool ScrCache::affordable(std::size_t i) const {
+  if (slots_.at(i).queried || max_query_fraction_ <= 0.0) return true;
+  // The tolerance keeps an exact budget (0.01 of 300 frames: 3 queries) from rounding away.
+  return static_cast<double>(queries_ + 1) <=
+         max_query_fraction_ * static_cast<double>(slots_.size()) + 1e-9;
+}
+
+const std::optional<ScrMeasurement>& ScrCache::get(std::size_t i, bool overdraw) {
+  static const std::optional<ScrMeasurement> kRefused;
   Slot& slot = slots_.at(i);
   if (slot.queried) return slot.measurement;
+  if (!overdraw && !affordable(i)) return kRefused;
   try {
     slot.measurement = source_(i);
   } catch (...) {  // the frame is asked again next time
@@ -114,6 +123,11 @@ const std::optional<ScrMeasurement>& Hypothesis::scr(std::size_t i) {
   return scr_cache.get(i);
 }
 
+bool Hypothesis::scrAffordable(std::size_t i) const {
+  checkIndex(i, slam.size());
+  return scr_cache.affordable(i);
+}
+
 SE3 Hypothesis::estimate(std::size_t i) const {
   checkIndex(i, processed);
   if (i < start_frame) return estimate(start_frame) * slam[start_frame].between(slam[i]);
@@ -179,7 +193,7 @@ void Hypothesis::tryAnchor() {
   if (i % spacing == 0) anchor_sample_due = true;
   if (!anchor_sample_due) return;
   if (!anchor_samples.empty() && 2 * (i - anchor_samples.back().frame) < spacing) return;
-  const std::optional<ScrMeasurement>& m = scr(i);
+  const std::optional<ScrMeasurement>& m = scr_cache.get(i, true);
   if (!m) return;
   anchor_sample_due = false;
   anchor_samples.push_back({i, slam[i], m->T_world_body});

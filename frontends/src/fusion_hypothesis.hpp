@@ -21,11 +21,17 @@ namespace lcl::frontends::detail {
 
 /// The SCR poses asked for so far, each frame's asked at most once. A pose that is not finite
 /// or whose fit statistics are out of range counts as none (a localizer's failure, logged).
+/// With a budget (`max_query_fraction` > 0), a frame not asked yet is asked only while
+/// `queries + 1 <= max_query_fraction * frames received`; otherwise get() answers none and
+/// the frame may be asked later.
 class ScrCache {
  public:
-  ScrCache(ScrSource source, const Logger* logger);
+  ScrCache(ScrSource source, const Logger* logger, double max_query_fraction = 0.0);
   void addFrame() { slots_.emplace_back(); }
-  const std::optional<ScrMeasurement>& get(std::size_t i);
+  /// `overdraw`: asks the source even beyond the budget (the anchor's samples).
+  const std::optional<ScrMeasurement>& get(std::size_t i, bool overdraw = false);
+  /// Whether get(i) would answer from the cache or may ask the source now.
+  bool affordable(std::size_t i) const;
   std::size_t queries() const { return queries_; }
   /// Whether the source threw since the last call (the exception passed through get()).
   bool takeSourceFailure() { return std::exchange(source_failed_, false); }
@@ -39,6 +45,7 @@ class ScrCache {
   ScrSource source_;
   const Logger* logger_;
   std::vector<Slot> slots_;
+  double max_query_fraction_;
   std::size_t queries_ = 0;
   std::size_t without_pose_ = 0;
   bool source_failed_ = false;
@@ -90,6 +97,7 @@ struct Hypothesis final : FrameAccess {
   std::size_t newest() const override { return processed - 1; }
   const SE3& slamPose(std::size_t i) const override;
   const std::optional<ScrMeasurement>& scr(std::size_t i) override;
+  bool scrAffordable(std::size_t i) const override;
   SE3 estimate(std::size_t i) const override;
   Matrix6 marginalCovariance(std::size_t i) const override;
   Matrix6 scrCovariance(const ScrMeasurement& m) const override;

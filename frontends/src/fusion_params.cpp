@@ -95,6 +95,13 @@ void FusionParams::validateAnchor() const {
   requirePositive("first_pose_sigma_m", first_pose_sigma_m);
 }
 
+void FusionParams::validateQueryBudget() const {
+  if (!(max_query_fraction >= 0.0 && max_query_fraction <= 1.0)) {
+    throw InvalidArgument("max_query_fraction must be in [0, 1], got " +
+                          numberForMessage(max_query_fraction));
+  }
+}
+
 void FusionParams::validate() const {
   odometry.validate();
   odometry_bias.validate();
@@ -104,6 +111,7 @@ void FusionParams::validate() const {
   recovery.validate();
   loops.validate();
   smoother.validate();
+  validateQueryBudget();
   if (log_every_frames < 1) {
     throw InvalidArgument("log_every_frames must be >= 1, got " + std::to_string(log_every_frames));
   }

@@ -46,7 +46,9 @@ struct FusionPipeline::Impl {
 
   Impl(const FusionParams& p, StrategyFactory factory, std::optional<Strategy> strategy,
        ScrSource source, std::optional<SE3> first)
-      : params(p), make_strategy(std::move(factory)), scr_cache(std::move(source), &logger) {
+      : params(p),
+        make_strategy(std::move(factory)),
+        scr_cache(std::move(source), &logger, p.max_query_fraction) {
     if (!strategy) {
       if (!make_strategy) throw InvalidArgument("FusionPipeline: make_strategy is empty");
       strategy.emplace(make_strategy());

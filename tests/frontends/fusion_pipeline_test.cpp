@@ -427,6 +427,38 @@ TEST(FusionPipeline, ScrAtALowerRateThanTheLidarStillAnchorsAndPlacesSparsePrior
   EXPECT_LT(ate(retried.T_world_body, c.gt), 0.5 * ate(dropped.T_world_body, c.gt));
 }
 
+// With a query budget of 5 % the localizer is asked at most once per 20 frames received, at
+// every frame; the anchor's 8 samples come first regardless, and the strategy's selections wait
+// until the frames have paid for them. With the dense strategy most selections are rejected
+// for it, and the priors the budget allows still beat the SLAM drift.
+TEST(FusionPipeline, AQueryBudgetBoundsTheScrRequestsAtEveryFrame) {
+  const Case c = makeCase(600, 0, 0);
+  FusionConfig config;
+  config.fusion.max_query_fraction = 0.05;
+  std::size_t asked = 0;
+  FusionPipeline pipeline(config.fusion, makeStrategy(config), [&](std::size_t i) {
+    ++asked;
+    return std::optional<ScrMeasurement>(c.scr[i]);
+  });
+  const std::size_t anchor_samples = 8;
+  for (std::size_t i = 0; i < c.slam.size(); ++i) {
+    pipeline.addFrame(c.slam[i]);
+    const auto paid = static_cast<std::size_t>(0.05 * static_cast<double>(i + 1) + 1e-9);
+    ASSERT_LE(asked, std::max(anchor_samples, paid)) << "frame " << i;
+  }
+  const FusionResult result = pipeline.finish();
+  EXPECT_EQ(result.summary.scr_queries, asked);
+  EXPECT_EQ(asked, 30u);  // 5 % of 600: the budget is used up, not left over
+  std::size_t over_budget = 0;
+  for (const auto& [filter, count] : result.summary.rejections) {
+    if (filter == "query_budget") over_budget = count;
+  }
+  EXPECT_GT(over_budget, 500u);
+  std::vector<SE3> slam_in_world;
+  for (const SE3& T : c.slam) slam_in_world.push_back(c.gt[0] * c.slam[0].inverse() * T);
+  EXPECT_LT(ate(result.T_world_body, c.gt), 0.5 * ate(slam_in_world, c.gt));
+}
+
 // The odometry's translation sigma: a floor and 5 % of the step, summed in quadrature.
 TEST(FusionPipeline, OdometryTranslationSigmaGrowsWithTheStep) {
   OdometryNoiseParams odometry;

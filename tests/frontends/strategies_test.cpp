@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "lcl/frontends/strategies/strategy.hpp"
+#include "lcl/frontends/strategies/strategy_config.hpp"
 #include "synthetic_stream.hpp"
 
 namespace lcl::frontends {
@@ -74,6 +75,29 @@ TEST(TurningSelector, SkipsFramesAfterAKeyFrame) {
   };
   EXPECT_EQ(keys(100), (std::vector<std::size_t>{98}));
   EXPECT_EQ(keys(10), (std::vector<std::size_t>{98, 109, 120, 158, 169, 180}));
+}
+
+// `--strategy turning` (the default configuration): one SCR pose per key frame, the paper's
+// count, where the window-mean refinement of `interval` looks at three.
+TEST(TurningSelector, TheTurningStrategyQueriesOnlyItsKeyFrames) {
+  std::vector<double> yaw_rate = oneTurn(600, 100);
+  for (std::size_t j = 400; j < 420; ++j) yaw_rate[j] = -M_PI / 40;
+  const auto queries = [&](const FusionConfig& config) {
+    SyntheticStream stream(SyntheticStream::drive(600, 1.0, yaw_rate));
+    Strategy strategy = makeStrategy(config);
+    std::vector<std::size_t> accepted;
+    for (std::size_t n = 0; n < 600; ++n) {
+      stream.setNewest(n);
+      if (auto d = strategy.step(stream); d && d->accepted) accepted.push_back(d->frame);
+    }
+    EXPECT_EQ(accepted, (std::vector<std::size_t>{98, 398}));
+    return stream.queries();
+  };
+  FusionConfig turning;
+  turning.strategy = StrategyKind::kTurning;
+  EXPECT_EQ(queries(turning), 2u);
+  turning.turning_refine_window_len = 3;
+  EXPECT_EQ(queries(turning), 6u);
 }
 
 TEST(TurningSelector, RejectsInvalidParameters) {
@@ -207,6 +231,32 @@ TEST(Strategy, ReportsAFrameWithoutAnScrPose) {
   ASSERT_TRUE(decision);
   EXPECT_FALSE(decision->accepted);
   EXPECT_EQ(decision->rejected_by, "no_scr_pose");
+}
+
+// A selection the query budget cannot pay for is rejected without asking the localizer, and
+// is not passed on to the next frames (they were not selected).
+TEST(Strategy, RejectsASelectionBeyondTheQueryBudgetWithoutQuerying) {
+  SyntheticStream stream(SyntheticStream::drive(50, 1.0, {}));
+  stream.dropScr(10);  // frame 10's selection passes to 11
+  stream.setQueryBudget(3);
+  Strategy strategy(std::make_unique<IntervalSelector>(10), {}, 5);
+  std::vector<StrategyDecision> decisions;
+  for (std::size_t n = 0; n < 50; ++n) {
+    stream.setNewest(n);
+    if (auto d = strategy.step(stream)) decisions.push_back(*d);
+  }
+  ASSERT_EQ(decisions.size(), 6u);
+  EXPECT_TRUE(decisions[0].accepted);
+  EXPECT_EQ(decisions[1].rejected_by, "no_scr_pose");  // frame 10: a query without a pose
+  EXPECT_EQ(decisions[2].frame, 11u);
+  EXPECT_TRUE(decisions[2].accepted);
+  for (std::size_t k = 3; k < 6; ++k) {  // frames 20, 30, 40
+    EXPECT_EQ(decisions[k].frame, 10 * (k - 1));
+    EXPECT_FALSE(decisions[k].accepted);
+    EXPECT_FALSE(decisions[k].scr);
+    EXPECT_EQ(decisions[k].rejected_by, "query_budget");
+  }
+  EXPECT_EQ(stream.queries(), 3u);
 }
 
 // SCR at a third of the LiDAR rate (frames 1, 4, 7, ...): a selection on a frame without a pose

@@ -161,6 +161,27 @@ TEST(StrategyConfig, ReadsTheTopLevelRetryBudget) {
             std::string::npos);
 }
 
+TEST(StrategyConfig, ReadsTheQueryBudgetAndTheTurningRefinementWindow) {
+  EXPECT_DOUBLE_EQ(FusionConfig{}.fusion.max_query_fraction, 0.0);
+  EXPECT_DOUBLE_EQ(parseFusionConfig("max_query_fraction: 0.005\n").fusion.max_query_fraction,
+                   0.005);
+  for (const char* bad : {"-0.1", "1.5", ".nan"}) {
+    const std::string error = errorOf(std::string("strategy: turning\nmax_query_fraction: ") + bad);
+    EXPECT_NE(error.find("test.yaml:2: key 'max_query_fraction': max_query_fraction must be in "
+                         "[0, 1], got"),
+              std::string::npos)
+        << error;
+  }
+  EXPECT_EQ(FusionConfig{}.turning_refine_window_len, 1);
+  EXPECT_EQ(parseFusionConfig("turning: {refine_window_len: 3}\n").turning_refine_window_len, 3);
+  const std::string window = errorOf("turning:\n  refine_window_len: 0\n");
+  EXPECT_NE(window.find("test.yaml:2: key 'turning.refine_window_len'"), std::string::npos)
+      << window;
+  FusionParams params;
+  params.max_query_fraction = 2.0;
+  EXPECT_THROW(params.validate(), InvalidArgument);
+}
+
 TEST(StrategyConfig, RejectsASectionOrAFileThatIsNotAMapping) {
   EXPECT_NE(
       errorOf("strategy: dense\ngate: 5\n").find("test.yaml:2: section 'gate' must be a mapping"),

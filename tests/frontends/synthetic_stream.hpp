@@ -45,6 +45,9 @@ class SyntheticStream final : public FrameAccess {
   void setNewest(std::size_t i) { newest_ = i; }
   void setMarginal(const Matrix6& covariance) { marginal_ = covariance; }
   void setScrCovariance(const Matrix6& covariance) { scr_covariance_ = covariance; }
+  /// From now on a frame not queried yet is affordable only while fewer than `max_queries`
+  /// frames have been queried.
+  void setQueryBudget(std::size_t max_queries) { max_queries_ = max_queries; }
   std::size_t queries() const {
     std::size_t n = 0;
     for (bool q : queried_) n += q;
@@ -56,6 +59,9 @@ class SyntheticStream final : public FrameAccess {
   const std::optional<ScrMeasurement>& scr(std::size_t i) override {
     queried_.at(check(i)) = true;
     return scr_[i];
+  }
+  bool scrAffordable(std::size_t i) const override {
+    return queried_.at(check(i)) || queries() < max_queries_;
   }
   SE3 estimate(std::size_t i) const override { return gt_.at(check(i)); }
   Matrix6 marginalCovariance(std::size_t i) const override {
@@ -75,6 +81,7 @@ class SyntheticStream final : public FrameAccess {
   std::vector<std::optional<ScrMeasurement>> scr_;
   std::vector<bool> queried_;
   std::size_t newest_;
+  std::size_t max_queries_ = static_cast<std::size_t>(-1);
   Matrix6 marginal_ = Matrix6::Identity() * 0.01;
   Matrix6 scr_covariance_ = Matrix6::Identity() * 0.01;
 };

@@ -39,6 +39,11 @@ std::optional<StrategyDecision> Strategy::decide(FrameAccess& frames, std::size_
   retries_left_ = selected ? retry_frames_ : retries_left_ - 1;
   StrategyDecision decision;
   decision.frame = i;
+  if (!frames.scrAffordable(i)) {  // the selection is dropped, not passed on
+    retries_left_ = 0;
+    decision.rejected_by = "query_budget";
+    return decision;
+  }
   decision.scr = frames.scr(i);
   if (!decision.scr) {
     decision.rejected_by = "no_scr_pose";

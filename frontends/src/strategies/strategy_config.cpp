@@ -195,6 +195,7 @@ void FusionConfig::validate() const {
   requireAtLeast("scr_retry_frames", scr_retry_frames, 0);
   requireAtLeast("interval_frames", interval_frames, 1);
   turning.validate();
+  requireAtLeast("refine_window_len", turning_refine_window_len, 1);
   uncertainty.validate();
   motion_consistency.validate();
   window_mean.validate();
@@ -212,9 +213,11 @@ FusionConfig readSections(const std::string& source, const YAML::Node& root) {
   std::string strategy = toString(c.strategy);
   top.read("strategy", strategy);
   top.read("scr_retry_frames", c.scr_retry_frames);
+  top.read("max_query_fraction", c.fusion.max_query_fraction);
   top.validate([&] {
     c.strategy = parseStrategyKind(strategy);
     requireAtLeast("scr_retry_frames", c.scr_retry_frames, 0);
+    c.fusion.validateQueryBudget();
   });
   top.rejectUnknownKeys({"odometry", "scr_prior", "anchor", "interval", "turning", "uncertainty",
                          "motion_consistency", "window_mean", "segment", "gate", "retraction",
@@ -278,8 +281,12 @@ FusionConfig readSections(const std::string& source, const YAML::Node& root) {
   turning.read("keyframe_win_len", c.turning.keyframe_win_len);
   turning.read("angle_thresh_rad", c.turning.angle_thresh_rad);
   turning.read("post_turn_skip_frames", c.turning.post_turn_skip_frames);
+  turning.read("refine_window_len", c.turning_refine_window_len);
   turning.rejectUnknownKeys();
-  turning.validate([&] { c.turning.validate(); });
+  turning.validate([&] {
+    c.turning.validate();
+    requireAtLeast("refine_window_len", c.turning_refine_window_len, 1);
+  });
 
   SectionReader uncertainty(source, root, "uncertainty");
   uncertainty.read("sigma_budget_m", c.uncertainty.sigma_budget_m);
@@ -389,10 +396,13 @@ Strategy makeStrategy(const FusionConfig& config) {
           std::make_unique<IntervalSelector>(static_cast<std::size_t>(config.interval_frames));
       filters.push_back(std::make_unique<WindowMeanFilter>(config.window_mean));
       break;
-    case StrategyKind::kTurning:
+    case StrategyKind::kTurning: {
       selector = std::make_unique<TurningSelector>(config.turning);
-      filters.push_back(std::make_unique<WindowMeanFilter>(config.window_mean));
+      WindowFilterParams refine = config.window_mean;
+      refine.window_len = config.turning_refine_window_len;
+      filters.push_back(std::make_unique<WindowMeanFilter>(refine));
       break;
+    }
     case StrategyKind::kUncertainty:
       selector = std::make_unique<UncertaintySelector>(config.uncertainty);
       break;

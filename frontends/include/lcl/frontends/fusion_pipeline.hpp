@@ -143,12 +143,22 @@ struct FusionParams {
     p.relinearize_skip = 10;
     return p;
   }();
+  /// SCR query budget (0: none): a frame's SCR pose is requested only while
+  /// `FusionSummary::scr_queries + 1 <= max_query_fraction * frames received`, whoever asks
+  /// (the strategy's selections and refinement windows, a challenger). A selection beyond it is
+  /// rejected ("query_budget", not passed on to the next frames). The samples of an anchor
+  /// (AnchorMode::kEstimate, a challenger's too) are taken regardless and count: the other
+  /// requests then wait until the frames have paid for them, so `scr_queries` exceeds
+  /// `max_query_fraction * frames` only by anchor samples not yet paid for.
+  double max_query_fraction = 0.0;
   /// Frames between two progress messages to the logger.
   int log_every_frames = 1000;
   /// Throws InvalidArgument naming the first bad parameter and its value.
   void validate() const;
   /// The part of validate() for the anchor: `anchor` and the first-pose sigmas.
   void validateAnchor() const;
+  /// The part of validate() for max_query_fraction (in [0, 1]).
+  void validateQueryBudget() const;
 };
 
 /// Returns the SCR pose of a frame (called at most once per frame); nullopt if none.
@@ -166,7 +176,8 @@ struct FusionSummary {
   std::size_t scr_queries_without_pose = 0;
   std::size_t scr_priors_inserted = 0;
   std::size_t scr_priors_retracted = 0;
-  /// Candidates rejected, by filter name ("no_scr_pose": frames tried without an SCR pose, a
+  /// Candidates rejected, by filter name ("query_budget": selections beyond
+  /// FusionParams::max_query_fraction; "no_scr_pose": frames tried without an SCR pose, a
   /// selection's retries on the next frames included).
   std::vector<std::pair<std::string, std::size_t>> rejections;
   std::size_t loop_closures = 0;

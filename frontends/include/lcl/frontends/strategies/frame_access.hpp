@@ -36,6 +36,9 @@ class FrameAccess {
   /// SCR pose of frame i. The first call for a frame queries the localizer (that is the cost
   /// the sparse strategies save); nullopt when the localizer gave no pose for that frame.
   virtual const std::optional<ScrMeasurement>& scr(std::size_t i) = 0;
+  /// Whether scr(i) may ask the localizer now (always true once frame i has been asked); false
+  /// while the pipeline's SCR query budget is spent (FusionParams::max_query_fraction).
+  virtual bool scrAffordable(std::size_t /*i*/) const { return true; }
   /// Current fused `T_world_body` of frame i.
   virtual SE3 estimate(std::size_t i) const = 0;
   /// Marginal covariance of frame i's pose in the [omega; v] right tangent (rad², m²).

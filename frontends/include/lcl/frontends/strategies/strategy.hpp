@@ -25,7 +25,8 @@ struct StrategyDecision {
   bool accepted = false;
   /// The SCR pose checked (absent if the localizer gave none for the frame).
   std::optional<ScrMeasurement> scr;
-  /// Name of the first filter that rejected it, "no_scr_pose", or empty if accepted.
+  /// Name of the first filter that rejected it, "no_scr_pose", "query_budget" (the frame's SCR
+  /// pose was not affordable, FrameAccess::scrAffordable), or empty if accepted.
   std::string rejected_by;
 };
 

@@ -8,7 +8,8 @@
 ///   dense       DenseSelector + SegmentFilter (beyond the paper, `segment.enabled`) +
 ///               MotionConsistencyFilter (section 3.1)
 ///   interval    IntervalSelector(N) + WindowMeanFilter (sections 3.2, 3.3)
-///   turning     TurningSelector + WindowMeanFilter (sections 3.2, 3.3, Table 3 first column)
+///   turning     TurningSelector + WindowMeanFilter over the key frame alone (sections 3.2,
+///               3.3, Table 3 first column)
 ///   uncertainty UncertaintySelector (beyond the paper)
 ///   none        no SCR prior at all (SLAM only, in the world frame of the anchor)
 /// each followed by the MahalanobisGate when `gate.enabled` (the default).
@@ -35,11 +36,15 @@ struct FusionConfig {
   /// N of the interval selector (frames).
   int interval_frames = 100;
   TurningSelectorParams turning;
+  /// The window-mean refinement of a turning key frame looks at this many frames: 1, the key
+  /// frame's own SCR pose, is the paper's count (Table 4: 80 key frames on 26,145 frames, "a
+  /// mere 0.3 %" of the SCR cost); `window_mean`'s thresholds apply.
+  int turning_refine_window_len = 1;
   UncertaintySelectorParams uncertainty;
   /// Section 3.1 filter, used by `dense` when enabled. window_len is the paper's l.
   bool motion_consistency_enabled = true;
   WindowFilterParams motion_consistency{11, 1.0, 0.1, 0.0, 1.2};
-  /// Section 3.3 filter, used by `interval` and `turning`.
+  /// Section 3.3 filter, used by `interval` and (with turning_refine_window_len) `turning`.
   WindowFilterParams window_mean{3, 1.0, 0.1, 3.0};
   /// Burst rejection for `dense` (segment_filter.hpp).
   bool segment_enabled = true;
