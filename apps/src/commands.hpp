@@ -31,19 +31,32 @@ inline CLI::Validator positiveInteger() {
       "INT>=1");
 }
 
-/// A number option that must be finite and > 0 ("must be a number > 0, got '0'").
-inline CLI::Validator positiveFiniteNumber() {
+/// A number option that must be finite and pass `accept` ("must be <requirement>, got '0'").
+template <typename Accept>
+CLI::Validator finiteNumber(Accept accept, const std::string& requirement,
+                            const std::string& description) {
   return CLI::Validator(
-      [](std::string& text) -> std::string {
+      [accept, requirement](std::string& text) -> std::string {
         char* end = nullptr;
         const double value = std::strtod(text.c_str(), &end);
         if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(value) ||
-            !(value > 0.0)) {
-          return "must be a number > 0, got '" + text + "'";
+            !accept(value)) {
+          return "must be " + requirement + ", got '" + text + "'";
         }
         return "";
       },
-      "NUM>0");
+      description);
+}
+
+/// A number option that must be finite and > 0 ("must be a number > 0, got '0'").
+inline CLI::Validator positiveFiniteNumber() {
+  return finiteNumber([](double value) { return value > 0.0; }, "a number > 0", "NUM>0");
+}
+
+/// A fraction: a number in [0, 1].
+inline CLI::Validator fractionNumber() {
+  return finiteNumber([](double value) { return value >= 0.0 && value <= 1.0; },
+                      "a number in [0, 1]", "NUM in [0, 1]");
 }
 
 /// An output path option that must not be empty ("must be a path, got ''"); an empty value

@@ -44,7 +44,8 @@ struct FuseOptions {
   int interval = 0;      // 0: the config's
   std::string anchor;    // empty: the config's
   bool no_gate = false;
-  std::string body_extrinsic;  // empty: the SLAM and SCR bodies are one
+  double max_query_fraction = -1.0;  // < 0: the config's
+  std::string body_extrinsic;        // empty: the SLAM and SCR bodies are one
   double scr_max_dt_s = io::AssociationParams{}.max_time_difference_s;
 };
 
@@ -170,6 +171,7 @@ frontends::FusionConfig makeConfig(const FuseOptions& o) {
   if (o.interval > 0) c.interval_frames = o.interval;
   if (o.anchor == "gt-first") c.fusion.anchor_mode = frontends::AnchorMode::kGroundTruthFirst;
   if (o.anchor == "estimate") c.fusion.anchor_mode = frontends::AnchorMode::kEstimate;
+  if (o.max_query_fraction >= 0.0) c.fusion.max_query_fraction = o.max_query_fraction;
   if (o.no_gate) {  // the paper's filters only
     c.gate_enabled = false;
     c.segment_enabled = false;
@@ -361,6 +363,11 @@ void addFuseCommand(CLI::App& app) {
       "--no-gate", options->no_gate,
       "the paper's filters only: no Mahalanobis gate, segment filter or motion-consistency "
       "bypass");
+  cmd->add_option("--max-query-fraction", options->max_query_fraction,
+                  "SCR query budget: the localizer is asked on at most this fraction of the "
+                  "frames so far, the anchor's samples first (0: none; the config's "
+                  "max_query_fraction, default 0)")
+      ->check(fractionNumber());
   cmd->add_option("--body-extrinsic", options->body_extrinsic,
                   "T_bodySlam_bodyScr: pose of the SCR and ground-truth body in the SLAM body, "
                   "'tx ty tz qx qy qz qw' or nclt-pin-slam; the SLAM poses (and loops) are "
