@@ -55,7 +55,7 @@ motion_consistency:        # paper section 3.1 (dense); window_len is l
   rotation_thresh_rad: 0.1
   bypass_sigma_m: 1.2      # beyond the paper: skip the test when the estimate is this uncertain (0: never)
 
-window_mean:               # paper section 3.3 (interval, turning)
+window_mean:               # paper section 3.3 (interval; turning with its own refine_window_len)
   window_len: 3
   translation_thresh_m: 1.0
   rotation_thresh_rad: 0.1

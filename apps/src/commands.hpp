@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <string>
@@ -38,9 +39,11 @@ CLI::Validator finiteNumber(Accept accept, const std::string& requirement,
   return CLI::Validator(
       [accept, requirement](std::string& text) -> std::string {
         char* end = nullptr;
+        errno = 0;
         const double value = std::strtod(text.c_str(), &end);
-        if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(value) ||
-            !accept(value)) {
+        // ERANGE: beyond a double, or so small that it became 0 or lost its precision.
+        if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE ||
+            !std::isfinite(value) || !accept(value)) {
           return "must be " + requirement + ", got '" + text + "'";
         }
         return "";

@@ -33,18 +33,20 @@ ScrCache::ScrCache(ScrSource source, const Logger* logger, double max_query_frac
   if (!source_) throw InvalidArgument("FusionPipeline: scr_source is empty");
 }
 
-bool ScrCache::affordable(std::size_t i) const {
-  if (slots_.at(i).queried || max_query_fraction_ <= 0.0) return true;
+bool ScrCache::affordable(std::size_t first, std::size_t last) const {
+  if (max_query_fraction_ <= 0.0) return true;
+  std::size_t needed = 0;
+  for (std::size_t k = first; k <= last; ++k) needed += slots_.at(k).queried ? 0 : 1;
   // The tolerance keeps an exact budget (0.01 of 300 frames: 3 queries) from rounding away.
-  return static_cast<double>(queries_ + 1) <=
-         max_query_fraction_ * static_cast<double>(slots_.size()) + 1e-9;
+  return needed == 0 || static_cast<double>(queries_ + needed) <=
+                            max_query_fraction_ * static_cast<double>(slots_.size()) + 1e-9;
 }
 
 const std::optional<ScrMeasurement>& ScrCache::get(std::size_t i, bool overdraw) {
   static const std::optional<ScrMeasurement> kRefused;
   Slot& slot = slots_.at(i);
   if (slot.queried) return slot.measurement;
-  if (!overdraw && !affordable(i)) return kRefused;
+  if (!overdraw && !affordable(i, i)) return kRefused;
   try {
     slot.measurement = source_(i);
   } catch (...) {  // the frame is asked again next time
@@ -123,9 +125,9 @@ const std::optional<ScrMeasurement>& Hypothesis::scr(std::size_t i) {
   return scr_cache.get(i);
 }
 
-bool Hypothesis::scrAffordable(std::size_t i) const {
-  checkIndex(i, slam.size());
-  return scr_cache.affordable(i);
+bool Hypothesis::scrAffordable(std::size_t first, std::size_t last) const {
+  checkIndex(last, slam.size());
+  return first > last || scr_cache.affordable(first, last);
 }
 
 SE3 Hypothesis::estimate(std::size_t i) const {

@@ -30,8 +30,8 @@ class ScrCache {
   void addFrame() { slots_.emplace_back(); }
   /// `overdraw`: asks the source even beyond the budget (the anchor's samples).
   const std::optional<ScrMeasurement>& get(std::size_t i, bool overdraw = false);
-  /// Whether get(i) would answer from the cache or may ask the source now.
-  bool affordable(std::size_t i) const;
+  /// Whether get() may now ask the source for every frame in [first, last] not asked yet.
+  bool affordable(std::size_t first, std::size_t last) const;
   std::size_t queries() const { return queries_; }
   /// Whether the source threw since the last call (the exception passed through get()).
   bool takeSourceFailure() { return std::exchange(source_failed_, false); }
@@ -97,7 +97,7 @@ struct Hypothesis final : FrameAccess {
   std::size_t newest() const override { return processed - 1; }
   const SE3& slamPose(std::size_t i) const override;
   const std::optional<ScrMeasurement>& scr(std::size_t i) override;
-  bool scrAffordable(std::size_t i) const override;
+  bool scrAffordable(std::size_t first, std::size_t last) const override;
   SE3 estimate(std::size_t i) const override;
   Matrix6 marginalCovariance(std::size_t i) const override;
   Matrix6 scrCovariance(const ScrMeasurement& m) const override;

@@ -378,8 +378,9 @@ TEST(FuseCommand, CountsTheScrQueriesWithoutAPose) {
   EXPECT_EQ(all.run.out.find("without a pose"), std::string::npos) << all.run.out;
 }
 
-// --max-query-fraction: dense over 400 frames with a 5 % budget asks the localizer 20 times
-// (the anchor's 8 samples first), and says how many selections the budget refused.
+// --max-query-fraction: dense over 400 frames with a 5 % budget asks the localizer at most 20
+// times (the anchor's 8 samples first; a selection is made only with its 11-frame
+// motion-consistency window); metrics.json counts the selections the budget refused.
 TEST(FuseCommand, AQueryBudgetLimitsTheScrQueries) {
   const TempDir dir;
   const FuseRun r =
@@ -387,9 +388,10 @@ TEST(FuseCommand, AQueryBudgetLimitsTheScrQueries) {
            dir.write("scr.tum", straightTum(0.0, 400)), {"--max-query-fraction", "0.05"});
   ASSERT_EQ(r.run.exit_code, 0) << r.run.err;
   const std::string metrics = io::testing::readText(r.out_dir + "/metrics.json");
-  EXPECT_EQ(numberAfter(metrics, "scr_queries"), 20.0) << metrics;
+  EXPECT_LE(numberAfter(metrics, "scr_queries"), 20.0) << metrics;
+  EXPECT_GT(numberAfter(metrics, "scr_queries"), 20.0 - 11.0) << metrics;
   EXPECT_GT(numberAfter(metrics, "query_budget"), 300.0) << metrics;
-  for (const char* bad : {"1.5", "-0.1", "nan", "abc"}) {
+  for (const char* bad : {"1.5", "-0.1", "nan", "1e-400", "abc"}) {
     const TempDir bad_dir;
     const FuseRun b = fuse(bad_dir, bad_dir.write("slam.tum", straightTum()),
                            bad_dir.write("scr.tum", straightTum()), {"--max-query-fraction", bad});

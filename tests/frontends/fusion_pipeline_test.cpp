@@ -445,10 +445,17 @@ TEST(FusionPipeline, AQueryBudgetBoundsTheScrRequestsAtEveryFrame) {
     pipeline.addFrame(c.slam[i]);
     const auto paid = static_cast<std::size_t>(0.05 * static_cast<double>(i + 1) + 1e-9);
     ASSERT_LE(asked, std::max(anchor_samples, paid)) << "frame " << i;
+    // The anchor's samples (frames 0, 15, ..., 105) are taken before the frames pay for them.
+    if (i == 105) {
+      EXPECT_EQ(asked, anchor_samples);
+    }
   }
   const FusionResult result = pipeline.finish();
   EXPECT_EQ(result.summary.scr_queries, asked);
-  EXPECT_EQ(asked, 30u);  // 5 % of 600: the budget is used up, not left over
+  // 5 % of 600 is 30: used up, but for less than the 11-frame motion-consistency window that a
+  // selection must be able to pay for with itself.
+  EXPECT_LE(asked, 30u);
+  EXPECT_GT(asked, 30u - 11u);
   std::size_t over_budget = 0;
   for (const auto& [filter, count] : result.summary.rejections) {
     if (filter == "query_budget") over_budget = count;

@@ -26,6 +26,17 @@ std::vector<double> oneTurn(std::size_t n, std::size_t turn_start) {
   return yaw_rate;
 }
 
+/// The decisions of `strategy` as frames 0 .. frames - 1 arrive one by one.
+std::vector<StrategyDecision> stepThrough(Strategy& strategy, SyntheticStream& stream,
+                                          std::size_t frames) {
+  std::vector<StrategyDecision> decisions;
+  for (std::size_t n = 0; n < frames; ++n) {
+    stream.setNewest(n);
+    if (auto d = strategy.step(stream)) decisions.push_back(*d);
+  }
+  return decisions;
+}
+
 TEST(DenseSelector, SelectsEveryFrame) {
   SyntheticStream stream(SyntheticStream::drive(5, 1.0, {}));
   DenseSelector selector;
@@ -86,9 +97,8 @@ TEST(TurningSelector, TheTurningStrategyQueriesOnlyItsKeyFrames) {
     SyntheticStream stream(SyntheticStream::drive(600, 1.0, yaw_rate));
     Strategy strategy = makeStrategy(config);
     std::vector<std::size_t> accepted;
-    for (std::size_t n = 0; n < 600; ++n) {
-      stream.setNewest(n);
-      if (auto d = strategy.step(stream); d && d->accepted) accepted.push_back(d->frame);
+    for (const StrategyDecision& d : stepThrough(strategy, stream, 600)) {
+      if (d.accepted) accepted.push_back(d.frame);
     }
     EXPECT_EQ(accepted, (std::vector<std::size_t>{98, 398}));
     return stream.queries();
@@ -240,11 +250,7 @@ TEST(Strategy, RejectsASelectionBeyondTheQueryBudgetWithoutQuerying) {
   stream.dropScr(10);  // frame 10's selection passes to 11
   stream.setQueryBudget(3);
   Strategy strategy(std::make_unique<IntervalSelector>(10), {}, 5);
-  std::vector<StrategyDecision> decisions;
-  for (std::size_t n = 0; n < 50; ++n) {
-    stream.setNewest(n);
-    if (auto d = strategy.step(stream)) decisions.push_back(*d);
-  }
+  const std::vector<StrategyDecision> decisions = stepThrough(strategy, stream, 50);
   ASSERT_EQ(decisions.size(), 6u);
   EXPECT_TRUE(decisions[0].accepted);
   EXPECT_EQ(decisions[1].rejected_by, "no_scr_pose");  // frame 10: a query without a pose
@@ -259,6 +265,23 @@ TEST(Strategy, RejectsASelectionBeyondTheQueryBudgetWithoutQuerying) {
   EXPECT_EQ(stream.queries(), 3u);
 }
 
+// A window filter's SCR window is charged with its candidate: frame 0 needs frames 0 and 1 (the
+// window is clipped at the start), frame 10 needs 9, 10 and 11, which a budget of 4 cannot pay
+// for, so the window mean never judges frame 10 without its neighbours.
+TEST(Strategy, ChargesTheScrWindowOfItsFiltersWithTheCandidate) {
+  SyntheticStream stream(SyntheticStream::drive(30, 1.0, {}));
+  stream.setQueryBudget(4);
+  std::vector<std::unique_ptr<Filter>> filters;
+  filters.push_back(std::make_unique<WindowMeanFilter>(WindowFilterParams{3, 1.0, 0.1}));
+  Strategy strategy(std::make_unique<IntervalSelector>(10), std::move(filters));
+  const std::vector<StrategyDecision> decisions = stepThrough(strategy, stream, 30);
+  ASSERT_EQ(decisions.size(), 3u);
+  EXPECT_TRUE(decisions[0].accepted);
+  EXPECT_EQ(decisions[1].rejected_by, "query_budget");
+  EXPECT_EQ(decisions[2].rejected_by, "query_budget");
+  EXPECT_EQ(stream.queries(), 2u);
+}
+
 // SCR at a third of the LiDAR rate (frames 1, 4, 7, ...): a selection on a frame without a pose
 // passes to the next frames until one has a pose, within the retry budget.
 TEST(Strategy, PassesASelectionWithoutAnScrPoseOnToTheNextFrames) {
@@ -268,11 +291,7 @@ TEST(Strategy, PassesASelectionWithoutAnScrPoseOnToTheNextFrames) {
       if (i % scr_every != 1) stream.dropScr(i);
     }
     Strategy strategy(std::make_unique<IntervalSelector>(20), {}, retry_frames);
-    std::vector<StrategyDecision> decisions;
-    for (std::size_t n = 0; n < 60; ++n) {
-      stream.setNewest(n);
-      if (auto d = strategy.step(stream)) decisions.push_back(*d);
-    }
+    std::vector<StrategyDecision> decisions = stepThrough(strategy, stream, 60);
     return std::make_pair(decisions, stream.queries());
   };
   const auto [retried, retried_queries] = decide_all(10, 3);

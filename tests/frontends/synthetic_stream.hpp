@@ -45,8 +45,8 @@ class SyntheticStream final : public FrameAccess {
   void setNewest(std::size_t i) { newest_ = i; }
   void setMarginal(const Matrix6& covariance) { marginal_ = covariance; }
   void setScrCovariance(const Matrix6& covariance) { scr_covariance_ = covariance; }
-  /// From now on a frame not queried yet is affordable only while fewer than `max_queries`
-  /// frames have been queried.
+  /// From now on frames not queried yet are affordable only while at most `max_queries` frames
+  /// would have been queried with them.
   void setQueryBudget(std::size_t max_queries) { max_queries_ = max_queries; }
   std::size_t queries() const {
     std::size_t n = 0;
@@ -60,8 +60,10 @@ class SyntheticStream final : public FrameAccess {
     queried_.at(check(i)) = true;
     return scr_[i];
   }
-  bool scrAffordable(std::size_t i) const override {
-    return queried_.at(check(i)) || queries() < max_queries_;
+  bool scrAffordable(std::size_t first, std::size_t last) const override {
+    std::size_t needed = 0;
+    for (std::size_t k = first; k <= last; ++k) needed += queried_.at(check(k)) ? 0 : 1;
+    return needed == 0 || queries() + needed <= max_queries_;
   }
   SE3 estimate(std::size_t i) const override { return gt_.at(check(i)); }
   Matrix6 marginalCovariance(std::size_t i) const override {

@@ -14,6 +14,7 @@ Strategy::Strategy(std::unique_ptr<Selector> selector, std::vector<std::unique_p
   for (std::size_t k = 0; k < filters_.size(); ++k) {
     if (!filters_[k]) throw InvalidArgument("Strategy: filter " + std::to_string(k) + " is null");
     delay_ = std::max(delay_, filters_[k]->delay());
+    scr_half_window_ = std::max(scr_half_window_, filters_[k]->scrHalfWindow());
   }
 }
 
@@ -39,7 +40,9 @@ std::optional<StrategyDecision> Strategy::decide(FrameAccess& frames, std::size_
   retries_left_ = selected ? retry_frames_ : retries_left_ - 1;
   StrategyDecision decision;
   decision.frame = i;
-  if (!frames.scrAffordable(i)) {  // the selection is dropped, not passed on
+  const std::size_t first = i - std::min(i, scr_half_window_);
+  const std::size_t last = std::min(frames.newest(), i + scr_half_window_);
+  if (!frames.scrAffordable(first, last)) {  // the selection is dropped, not passed on
     retries_left_ = 0;
     decision.rejected_by = "query_budget";
     return decision;

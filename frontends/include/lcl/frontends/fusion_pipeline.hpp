@@ -145,11 +145,13 @@ struct FusionParams {
   }();
   /// SCR query budget (0: none): a frame's SCR pose is requested only while
   /// `FusionSummary::scr_queries + 1 <= max_query_fraction * frames received`, whoever asks
-  /// (the strategy's selections and refinement windows, a challenger). A selection beyond it is
-  /// rejected ("query_budget", not passed on to the next frames). The samples of an anchor
-  /// (AnchorMode::kEstimate, a challenger's too) are taken regardless and count: the other
-  /// requests then wait until the frames have paid for them, so `scr_queries` exceeds
-  /// `max_query_fraction * frames` only by anchor samples not yet paid for.
+  /// (a strategy, a challenger's too). A selection is made only if its filters' windows are
+  /// affordable with it (Filter::scrHalfWindow); one beyond the budget is rejected
+  /// ("query_budget") and not passed on to the next frames. The anchor's requests
+  /// (AnchorMode::kEstimate; its samples and the frames it tried without an SCR pose, a
+  /// challenger's too) are made regardless and count: the others then wait until the frames
+  /// have paid for them, so `scr_queries` exceeds `max_query_fraction * frames` only by anchor
+  /// requests not yet paid for.
   double max_query_fraction = 0.0;
   /// Frames between two progress messages to the logger.
   int log_every_frames = 1000;
@@ -176,7 +178,7 @@ struct FusionSummary {
   std::size_t scr_queries_without_pose = 0;
   std::size_t scr_priors_inserted = 0;
   std::size_t scr_priors_retracted = 0;
-  /// Candidates rejected, by filter name ("query_budget": selections beyond
+  /// Candidates rejected, by filter name ("query_budget": selections, or their retries, beyond
   /// FusionParams::max_query_fraction; "no_scr_pose": frames tried without an SCR pose, a
   /// selection's retries on the next frames included).
   std::vector<std::pair<std::string, std::size_t>> rejections;

@@ -28,6 +28,9 @@ class Filter {
   virtual ~Filter() = default;
   /// Future frames needed before candidate i can be checked.
   virtual std::size_t delay() const = 0;
+  /// check() reads the SCR poses of the frames within this many of the candidate: under a
+  /// query budget the strategy selects a candidate only if that whole window is affordable.
+  virtual std::size_t scrHalfWindow() const { return 0; }
   /// Checks `scr`, the SCR pose of frame i.
   virtual FilterVerdict check(FrameAccess& frames, std::size_t i, const ScrMeasurement& scr) = 0;
   /// Told the strategy's final decision about every frame this filter passed (accepted: every
@@ -67,6 +70,7 @@ class MotionConsistencyFilter final : public Filter {
  public:
   explicit MotionConsistencyFilter(const WindowFilterParams& params);
   std::size_t delay() const override { return half_window_; }
+  std::size_t scrHalfWindow() const override { return half_window_; }
   FilterVerdict check(FrameAccess& frames, std::size_t i, const ScrMeasurement& scr) override;
   std::string name() const override { return "motion_consistency"; }
 
@@ -84,6 +88,7 @@ class WindowMeanFilter final : public Filter {
  public:
   explicit WindowMeanFilter(const WindowFilterParams& params);
   std::size_t delay() const override { return half_window_; }
+  std::size_t scrHalfWindow() const override { return half_window_; }
   FilterVerdict check(FrameAccess& frames, std::size_t i, const ScrMeasurement& scr) override;
   std::string name() const override { return "window_mean"; }
 

@@ -36,9 +36,10 @@ class FrameAccess {
   /// SCR pose of frame i. The first call for a frame queries the localizer (that is the cost
   /// the sparse strategies save); nullopt when the localizer gave no pose for that frame.
   virtual const std::optional<ScrMeasurement>& scr(std::size_t i) = 0;
-  /// Whether scr(i) may ask the localizer now (always true once frame i has been asked); false
-  /// while the pipeline's SCR query budget is spent (FusionParams::max_query_fraction).
-  virtual bool scrAffordable(std::size_t /*i*/) const { return true; }
+  /// Whether scr() may now ask the localizer for every frame in [first, last] not asked yet;
+  /// false when the pipeline's SCR query budget cannot pay for them all
+  /// (FusionParams::max_query_fraction).
+  virtual bool scrAffordable(std::size_t /*first*/, std::size_t /*last*/) const { return true; }
   /// Current fused `T_world_body` of frame i.
   virtual SE3 estimate(std::size_t i) const = 0;
   /// Marginal covariance of frame i's pose in the [omega; v] right tangent (rad², m²).

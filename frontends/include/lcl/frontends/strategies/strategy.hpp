@@ -25,8 +25,9 @@ struct StrategyDecision {
   bool accepted = false;
   /// The SCR pose checked (absent if the localizer gave none for the frame).
   std::optional<ScrMeasurement> scr;
-  /// Name of the first filter that rejected it, "no_scr_pose", "query_budget" (the frame's SCR
-  /// pose was not affordable, FrameAccess::scrAffordable), or empty if accepted.
+  /// Name of the first filter that rejected it, "no_scr_pose", "query_budget" (the SCR poses
+  /// of the frame and of its filters' windows were not affordable, FrameAccess::scrAffordable),
+  /// or empty if accepted.
   std::string rejected_by;
 };
 
@@ -61,6 +62,8 @@ class Strategy {
   std::size_t next_frame_ = 0;
   /// Frames still to try after a selected frame without an SCR pose.
   std::size_t retries_left_ = 0;
+  /// Largest Filter::scrHalfWindow(): the SCR poses a candidate's check reads around it.
+  std::size_t scr_half_window_ = 0;
 };
 
 }  // namespace lcl::frontends

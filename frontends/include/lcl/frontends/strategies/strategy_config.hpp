@@ -38,7 +38,8 @@ struct FusionConfig {
   TurningSelectorParams turning;
   /// The window-mean refinement of a turning key frame looks at this many frames: 1, the key
   /// frame's own SCR pose, is the paper's count (Table 4: 80 key frames on 26,145 frames, "a
-  /// mere 0.3 %" of the SCR cost); `window_mean`'s thresholds apply.
+  /// mere 0.3 %" of the SCR cost); `window_mean`'s thresholds apply (and its window_len does
+  /// not). A window is centred: an even length acts as the odd one below it.
   int turning_refine_window_len = 1;
   UncertaintySelectorParams uncertainty;
   /// Section 3.1 filter, used by `dense` when enabled. window_len is the paper's l.
