@@ -309,10 +309,15 @@ void runFuse(const FuseOptions& o) {
       .add("frame_ms_p50", eval::percentile(s.frame_ms, 0.5))
       .add("frame_ms_p99", eval::percentile(s.frame_ms, 0.99));
   json.add("timing", timing);
-  const std::string without_pose =
-      s.scr_queries_without_pose > 0
-          ? "; " + std::to_string(s.scr_queries_without_pose) + " without a pose"
-          : std::string();
+  std::string query_notes;
+  if (s.scr_queries_without_pose > 0) {
+    query_notes += "; " + std::to_string(s.scr_queries_without_pose) + " without a pose";
+  }
+  for (const auto& [filter, count] : s.rejections) {
+    if (filter == "query_budget") {
+      query_notes += "; " + std::to_string(count) + " selections beyond the query budget";
+    }
+  }
   if (!s.recoveries.empty()) {
     std::printf("world frame replaced %zu time(s) after %zu challenge(s), last at frame %zu\n",
                 s.recoveries.size(), s.challenges, s.recoveries.back());
@@ -322,7 +327,7 @@ void runFuse(const FuseOptions& o) {
       "%.3f s total, %.4f / %.4f ms per frame (p50 / p99)\n",
       s.frames, s.scr_queries,
       100.0 * static_cast<double>(s.scr_queries) / static_cast<double>(s.frames),
-      without_pose.c_str(), s.scr_priors_inserted, s.scr_priors_retracted, s.total_s,
+      query_notes.c_str(), s.scr_priors_inserted, s.scr_priors_retracted, s.total_s,
       eval::percentile(s.frame_ms, 0.5), eval::percentile(s.frame_ms, 0.99));
 
   io::OutputFiles outputs;

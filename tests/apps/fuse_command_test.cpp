@@ -380,7 +380,8 @@ TEST(FuseCommand, CountsTheScrQueriesWithoutAPose) {
 
 // --max-query-fraction: dense over 400 frames with a 5 % budget asks the localizer at most 20
 // times (the anchor's 8 samples first; a selection is made only with its 11-frame
-// motion-consistency window); metrics.json counts the selections the budget refused.
+// motion-consistency window); metrics.json and the summary line count the selections the
+// budget refused.
 TEST(FuseCommand, AQueryBudgetLimitsTheScrQueries) {
   const TempDir dir;
   const FuseRun r =
@@ -390,7 +391,12 @@ TEST(FuseCommand, AQueryBudgetLimitsTheScrQueries) {
   const std::string metrics = io::testing::readText(r.out_dir + "/metrics.json");
   EXPECT_LE(numberAfter(metrics, "scr_queries"), 20.0) << metrics;
   EXPECT_GT(numberAfter(metrics, "scr_queries"), 20.0 - 11.0) << metrics;
-  EXPECT_GT(numberAfter(metrics, "query_budget"), 300.0) << metrics;
+  const double refused = numberAfter(metrics, "query_budget");
+  EXPECT_GT(refused, 300.0) << metrics;
+  EXPECT_NE(r.run.out.find("; " + std::to_string(static_cast<int>(refused)) +
+                           " selections beyond the query budget), priors "),
+            std::string::npos)
+      << r.run.out;
   for (const char* bad : {"1.5", "-0.1", "nan", "1e-400", "abc"}) {
     const TempDir bad_dir;
     const FuseRun b = fuse(bad_dir, bad_dir.write("slam.tum", straightTum()),
