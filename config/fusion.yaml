@@ -2,7 +2,7 @@
 # Units: metres, radians, frames. `lcl fuse --strategy/--interval/--anchor/--no-gate` override.
 strategy: dense            # dense | interval | turning | uncertainty | none
 scr_retry_frames: 10       # a selected frame without an SCR pose passes to the next ones (0: dropped)
-max_query_fraction: 0      # beyond the paper: SCR queried on at most this fraction of the frames so far (0: no budget)
+max_query_fraction: 0      # beyond the paper: SCR asked on at most this fraction of the frames so far, the anchor's samples first (0: no budget)
 
 odometry:                  # BetweenFactor noise per frame, [omega; v] tangent (SiMpLE's)
   rotation_sigma_rad: 0.0015

@@ -127,7 +127,7 @@ const std::optional<ScrMeasurement>& Hypothesis::scr(std::size_t i) {
 
 bool Hypothesis::scrAffordable(std::size_t first, std::size_t last) const {
   checkIndex(last, slam.size());
-  return first > last || scr_cache.affordable(first, last);
+  return scr_cache.affordable(first, last);
 }
 
 SE3 Hypothesis::estimate(std::size_t i) const {
