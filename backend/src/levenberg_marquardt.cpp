@@ -47,7 +47,9 @@ OptimizationResult optimizeLevenbergMarquardt(const FactorGraph& graph, const Va
     //    iteration is the Gauss-Newton step of the check factorization (lambda = 0).
     double new_error = error;
     bool accepted = false;
+    bool at_minimum = false;
     bool undamped_trial = summary.iterations == 1;
+    bool first_trial = true;
     while (!accepted) {
       if (!undamped_trial) {
         system.damp(lambda, diagonal);
@@ -58,7 +60,15 @@ OptimizationResult optimizeLevenbergMarquardt(const FactorGraph& graph, const Va
         system.retract(result.values, dx, candidate);
         new_error = internal::checkedError(graph, candidate);
         accepted = new_error < error;
+        // The least damped step of the iteration failed, and the quadratic model gives it no
+        // more than the tolerance: the error is at its minimum up to rounding.
+        if (!accepted && first_trial) {
+          at_minimum = internal::hasConverged(error, error - system.modelDecrease(dx),
+                                              params.relative_error_tol, params.absolute_error_tol);
+        }
+        first_trial = false;
       }
+      if (at_minimum) break;
       if (undamped_trial) {
         undamped_trial = false;
       } else if (accepted) {
@@ -77,6 +87,12 @@ OptimizationResult optimizeLevenbergMarquardt(const FactorGraph& graph, const Va
         lambda = std::min(lambda * (nielsen ? nu : params.lambda_factor), params.lambda_max);
         if (nielsen) nu *= 2.0;
       }
+    }
+    if (at_minimum) {
+      summary.termination = Termination::kConverged;
+      summary.message = "predicted error decrease below tolerance";
+      internal::reportIteration(params.on_iteration, summary.iterations, error, stopwatch);
+      break;
     }
     if (!accepted) {
       summary.termination = Termination::kNoDecrease;

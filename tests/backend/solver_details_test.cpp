@@ -66,6 +66,24 @@ TEST(LevenbergMarquardt, BothLambdaRulesReachTheSameOptimum) {
   EXPECT_LT(a.summary.final_error, 0.1 * a.summary.initial_error);
 }
 
+TEST(LevenbergMarquardt, StartedAtTheOptimumItReportsConvergence) {
+  // From an optimum found with tight tolerances, no step can lower the error by more than
+  // rounding: that is convergence, not a failure to decrease.
+  LevenbergMarquardtParams tight;
+  tight.relative_error_tol = 1e-12;
+  tight.absolute_error_tol = 1e-12;
+  int at_minimum = 0;
+  for (unsigned seed = 1; seed <= 8; ++seed) {
+    const TestProblem p = grid(4, 3, 2, 0.02, seed);
+    const OptimizationResult optimum = optimizeLevenbergMarquardt(p.graph, p.initial, tight);
+    const OptimizationResult again = optimizeLevenbergMarquardt(p.graph, optimum.values, tight);
+    EXPECT_EQ(again.summary.termination, Termination::kConverged) << again.summary.message;
+    EXPECT_LE(again.summary.final_error, optimum.summary.final_error);
+    if (again.summary.message.rfind("predicted", 0) == 0) ++at_minimum;
+  }
+  EXPECT_GT(at_minimum, 0) << "no start where the first step failed";
+}
+
 TEST(GaussNewton, ReportsIterationsAndTime) {
   const TestProblem p = noisyLoop(10, 0.02);
   const OptimizationResult result = optimizeGaussNewton(p.graph, p.initial);
