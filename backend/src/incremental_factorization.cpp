@@ -78,6 +78,20 @@ void IncrementalSmoother::State::resizeWorkspaces() {
   plan_stamp.resize(n, 0);
 }
 
+std::vector<FactorId> IncrementalSmoother::State::factorsOn(const std::vector<int>& positions) {
+  factor_stamp.resize(factors.size(), 0);
+  ++factor_mark;
+  std::vector<FactorId> found;
+  for (int p : positions) {
+    for (FactorId id : nodes[p].factors) {
+      if (factor_stamp[id] == factor_mark) continue;
+      factor_stamp[id] = factor_mark;
+      found.push_back(id);
+    }
+  }
+  return found;
+}
+
 void IncrementalSmoother::State::addSeed(int j) {
   if (seed_stamp[j] == stamp) return;
   seed_stamp[j] = stamp;

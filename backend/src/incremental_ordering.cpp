@@ -1,7 +1,9 @@
 // Reordering of IncrementalSmoother: constrained minimum degree (CSYMAMD) on the block pattern
-// of H with the newest variable forced last, then a full rebuild of H, L, y and delta.
+// of H with the newest variables forced last, then H permuted (or rebuilt from the factors after
+// a removal) and L, y and delta rebuilt in full.
 #include <ccolamd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <utility>
 
@@ -45,6 +47,27 @@ std::vector<int> constrainedOrdering(const std::vector<VarNode>& nodes, std::siz
   return perm;
 }
 
+/// Moves the off-diagonal blocks of H from the columns of `old_nodes` to those of `fresh` (the
+/// same variables at `new_position`): block (i, j) stays below the diagonal, transposed when
+/// the two variables swap order.
+void permuteOffDiagonal(const std::vector<VarNode>& old_nodes, const std::vector<int>& new_position,
+                        std::vector<VarNode>& fresh) {
+  for (std::size_t j = 0; j < old_nodes.size(); ++j) {
+    const VarNode& old = old_nodes[j];
+    const int pj = new_position[j];
+    for (std::size_t q = 0; q < old.H_rows.size(); ++q) {
+      const int pi = new_position[old.H_rows[q]];
+      VarNode& column = fresh[std::min(pi, pj)];
+      column.H_rows.push_back(std::max(pi, pj));
+      if (pi > pj) {
+        column.H_blocks.push_back(old.H_blocks[q]);
+      } else {
+        column.H_blocks.push_back(old.H_blocks[q].transpose());
+      }
+    }
+  }
+}
+
 }  // namespace
 
 bool IncrementalSmoother::State::reorderDue() const {
@@ -63,6 +86,9 @@ bool IncrementalSmoother::State::reorder(const std::vector<RelinearizationMove>&
   std::vector<int> new_position(n);
   for (int p = 0; p < n; ++p) new_position[perm[p]] = p;
 
+  // Without removed factors H is only permuted (no relinearization but on the moved
+  // variables); with them it is rebuilt from the factors, which drops their structural zeros.
+  const bool rebuild_H = factors_removed_since_order;
   std::vector<VarNode> fresh(n);
   std::vector<Vector6> fresh_delta(n);
   for (int p = 0; p < n; ++p) {
@@ -75,13 +101,14 @@ bool IncrementalSmoother::State::reorder(const std::vector<RelinearizationMove>&
     node.relinearize_threshold = old.relinearize_threshold;
     node.theta = old.theta;
     node.factors = old.factors;
-    for (int e = node.dim; e < 6; ++e) node.H_diag(e, e) = 1.0;
+    if (rebuild_H) {
+      for (int e = node.dim; e < 6; ++e) node.H_diag(e, e) = 1.0;
+    } else {
+      node.H_diag = old.H_diag;
+      node.b = old.b;
+    }
   }
-  for (const RelinearizationMove& move : moves) {
-    VarNode& node = fresh[new_position[move.position]];
-    node.theta = retract(node.theta, move.delta.head(node.dim));
-    theta.update(node.key, node.theta);
-  }
+  if (!rebuild_H) permuteOffDiagonal(nodes, new_position, fresh);
   std::vector<VarNode> old_nodes = std::exchange(nodes, std::move(fresh));
   std::vector<Vector6> old_delta = std::exchange(delta, std::move(fresh_delta));
   std::vector<int> old_factor_positions = factor_positions;
@@ -89,12 +116,24 @@ bool IncrementalSmoother::State::reorder(const std::vector<RelinearizationMove>&
   const std::size_t old_H = num_H_blocks, old_L = num_L_blocks;
   for (int& p : factor_positions) p = new_position[p];
   for (int p = 0; p < n; ++p) position[nodes[p].key] = p;
-  num_H_blocks = num_L_blocks = static_cast<std::size_t>(n);
+  num_L_blocks = static_cast<std::size_t>(n);
+  if (rebuild_H) num_H_blocks = static_cast<std::size_t>(n);
   journaling = false;
   ++stamp;
   seeds.clear();
   try {
-    for (FactorId id = 0; id < factors.size(); ++id) {
+    std::vector<int> moved;
+    for (const RelinearizationMove& move : moves) moved.push_back(new_position[move.position]);
+    const std::vector<FactorId> relinearized =
+        rebuild_H ? std::vector<FactorId>{} : factorsOn(moved);
+    for (FactorId id : relinearized) accumulateFactor(id, -1.0);
+    for (const RelinearizationMove& move : moves) {
+      VarNode& node = nodes[new_position[move.position]];
+      node.theta = retract(node.theta, move.delta.head(node.dim));
+      theta.update(node.key, node.theta);
+    }
+    for (FactorId id : relinearized) accumulateFactor(id, +1.0);
+    for (FactorId id = 0; rebuild_H && id < factors.size(); ++id) {
       if (factors[id].factor) accumulateFactor(id, +1.0);
     }
     for (int p = 0; p < n; ++p) addSeed(p);
@@ -118,6 +157,7 @@ bool IncrementalSmoother::State::reorder(const std::vector<RelinearizationMove>&
   }
   backSubstitute({}, true);
   fill_at_last_order = fill();
+  factors_removed_since_order = false;
   return true;
 }
 

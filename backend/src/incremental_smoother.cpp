@@ -226,6 +226,7 @@ void removeFactor(IncrementalSmoother::State& s, FactorId id) {
     list.erase(std::find(list.begin(), list.end(), id));
   }
   s.journal.removed.emplace_back(id, slot.factor);
+  s.factors_removed_since_order = true;
   s.factors[id].factor.reset();
   --s.num_active_factors;
 }
@@ -251,15 +252,9 @@ std::vector<RelinearizationMove> takeRelinearizationMoves(IncrementalSmoother::S
 /// Moves the linearization points by `moves` and relinearizes the factors on them.
 void relinearize(IncrementalSmoother::State& s, const std::vector<RelinearizationMove>& moves) {
   if (moves.empty()) return;
-  s.factor_stamp.resize(s.factors.size(), 0);
-  std::vector<FactorId> affected;
-  for (const RelinearizationMove& move : moves) {
-    for (FactorId id : s.nodes[move.position].factors) {
-      if (s.factor_stamp[id] == s.stamp) continue;
-      s.factor_stamp[id] = s.stamp;
-      affected.push_back(id);
-    }
-  }
+  std::vector<int> moved;
+  for (const RelinearizationMove& move : moves) moved.push_back(move.position);
+  const std::vector<FactorId> affected = s.factorsOn(moved);
   for (FactorId id : affected) s.accumulateFactor(id, -1.0);
   for (const RelinearizationMove& move : moves) {
     VarNode& node = s.mutableNode(move.position);

@@ -143,14 +143,16 @@ struct IncrementalSmoother::State {
   std::vector<int> candidates;  // positions with relinearize_candidate set
   std::size_t num_H_blocks = 0;
   std::size_t num_L_blocks = 0;
-  double fill_at_last_order = 0;  // num_L_blocks / num_H_blocks right after ordering
+  double fill_at_last_order = 0;             // num_L_blocks / num_H_blocks right after ordering
+  bool factors_removed_since_order = false;  // H may hold structural zeros
 
   // Undo log and per-update marks (stamps avoid O(n) clears).
   Journal journal;
   bool journaling = false;
   std::uint32_t stamp = 1;
   std::vector<std::uint32_t> journal_stamp, column_stamp, seed_stamp, solve_stamp, plan_stamp;
-  std::vector<std::uint32_t> factor_stamp;
+  std::vector<std::uint32_t> factor_stamp;  // marks of factorsOn(), apart from `stamp`
+  std::uint32_t factor_mark = 0;
 
   // Workspaces, kept between updates so that steady state does not allocate.
   LinearizedFactor linearized;
@@ -176,6 +178,8 @@ struct IncrementalSmoother::State {
   /// Adds `sign` times the linearization of factor `id` at theta to H and b; marks its
   /// variables as seeds. Throws NumericalError for a non-finite linearization.
   void accumulateFactor(FactorId id, double sign);
+  /// The active factors on the variables at `positions`, each once.
+  std::vector<FactorId> factorsOn(const std::vector<int>& positions);
   /// Marks position `j` as a variable whose column of H changed.
   void addSeed(int j);
   /// Adds the factor just linearized (its variables at `pos`) to the columns of L and y of
@@ -199,8 +203,10 @@ struct IncrementalSmoother::State {
   /// `fill_growth_for_reorder` since the last ordering.
   bool reorderDue() const;
   /// Recomputes a fill-reducing ordering with the newest variables last and rebuilds the factor,
-  /// after moving the linearization points by `moves`. Returns false (state unchanged, the
-  /// moves not made) if the rebuilt factor would be singular.
+  /// after moving the linearization points by `moves` (H is permuted and only the factors on
+  /// moved variables relinearized, unless a factor was removed since the last ordering: then
+  /// every factor is). Returns false (state unchanged, the moves not made) if the rebuilt
+  /// factor would be singular or a factor throws.
   bool reorder(const std::vector<RelinearizationMove>& moves);
   /// Throws IndeterminantSystem for the column at `j`.
   [[noreturn]] void throwIndeterminant(int j) const;

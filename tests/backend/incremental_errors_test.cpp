@@ -170,27 +170,30 @@ TEST(IncrementalSmoother, ForeignExceptionInAReorderLeavesItToTheStep) {
   EXPECT_EQ(smoother.marginalCovariance(Key(39)), covariance);
 }
 
-/// A prior that throws from its third linearization on: the first two are the update's check
-/// and its accumulation; only a reorder, which relinearizes every factor, comes back to it.
-class PriorThrowingOnRebuild final : public Factor {
+/// A prior that counts its linearizations and throws from the `throw_from`-th on.
+class CountingPrior final : public Factor {
  public:
-  PriorThrowingOnRebuild(Key key, const SE3& at, int* linearizations)
+  CountingPrior(Key key, const SE3& at, int* linearizations, int throw_from)
       : Factor({key}),
         prior_(std::make_shared<PriorFactor>(key, at, NoiseModel::Isotropic(6, 1.0))),
-        linearizations_(linearizations) {}
+        linearizations_(linearizations),
+        throw_from_(throw_from) {}
   int dim() const override { return 6; }
   double error(const Values& values) const override { return prior_->error(values); }
   void linearize(const Values& values, LinearizedFactor& out) const override {
-    if (++*linearizations_ > 2) throw std::domain_error("rebuild");
+    if (++*linearizations_ >= throw_from_) throw std::domain_error("rebuild");
     prior_->linearize(values, out);
   }
 
  private:
   FactorPtr prior_;
   int* linearizations_;
+  int throw_from_;
 };
 
-TEST(IncrementalSmoother, AFailedReorderIsNotRetriedAtEveryStep) {
+TEST(IncrementalSmoother, AReorderRelinearizesOnlyTheFactorsOfMovedVariables) {
+  // Without removed factors a reorder permutes H: the prior on x0, which does not move, is
+  // linearized by the update's check and its accumulation only.
   const auto g = testing::makeLoopGraph(40, 3);
   IncrementalSmootherParams params;
   params.relinearize_skip = 3;
@@ -200,9 +203,28 @@ TEST(IncrementalSmoother, AFailedReorderIsNotRetriedAtEveryStep) {
   std::vector<FactorPtr> first = g.anchors;
   first.insert(first.end(), g.factors.begin(), g.factors.end() - 1);
   first.push_back(
-      std::make_shared<PriorThrowingOnRebuild>(Key(0), g.initial.at<SE3>(Key(0)), &linearizations));
+      std::make_shared<CountingPrior>(Key(0), g.initial.at<SE3>(Key(0)), &linearizations, 100));
   smoother.update(first, g.initial);
-  const UpdateResult closing = smoother.update({g.factors.back()}, Values());  // reorder due
+  ASSERT_TRUE(smoother.update({g.factors.back()}, Values()).reordered);
+  EXPECT_EQ(linearizations, 2);
+}
+
+TEST(IncrementalSmoother, AFailedReorderIsNotRetriedAtEveryStep) {
+  // A removed factor makes the reorder rebuild H from every factor, and the prior on x0
+  // throws at its third linearization (the first two: the update's check and accumulation).
+  const auto g = testing::makeLoopGraph(40, 3);
+  IncrementalSmootherParams params;
+  params.relinearize_skip = 3;
+  params.fill_growth_for_reorder = 1.05;
+  IncrementalSmoother smoother(params);
+  int linearizations = 0;
+  std::vector<FactorPtr> first = g.anchors;
+  first.insert(first.end(), g.factors.begin(), g.factors.end() - 1);
+  first.push_back(std::make_shared<PriorFactor>(Key(39), g.initial.at<SE3>(Key(39)), kOdo));
+  first.push_back(
+      std::make_shared<CountingPrior>(Key(0), g.initial.at<SE3>(Key(0)), &linearizations, 3));
+  const FactorId spare = smoother.update(first, g.initial).new_factor_ids.end()[-2];
+  const UpdateResult closing = smoother.update({g.factors.back()}, Values(), {spare});
   EXPECT_FALSE(closing.reordered);
   ASSERT_EQ(linearizations, 3);  // one rebuild tried and given up
   // Odometry alone barely grows the fill: three more steps, and no new rebuild.
