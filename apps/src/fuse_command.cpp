@@ -332,14 +332,18 @@ void runFuse(const FuseOptions& o) {
 
   io::OutputFiles outputs;
   const fs::path out(o.out);
-  io::writeTrajectory(outputs.stage((out / "fused.tum").string()), fused,
-                      io::TrajectoryFormat::kTum);
-  io::writeTrajectory(outputs.stage((out / "fused.kitti").string()), fused,
-                      io::TrajectoryFormat::kKitti);
-  eval::writeJsonFile(outputs.stage((out / "metrics.json").string()), json);
+  outputs.write((out / "fused.tum").string(), [&](const std::string& path) {
+    io::writeTrajectory(path, fused, io::TrajectoryFormat::kTum);
+  });
+  outputs.write((out / "fused.kitti").string(), [&](const std::string& path) {
+    io::writeTrajectory(path, fused, io::TrajectoryFormat::kKitti);
+  });
+  outputs.write((out / "metrics.json").string(),
+                [&](const std::string& path) { eval::writeJsonFile(path, json); });
   eval::PlotOptions plot;
   plot.title = std::string("lcl fuse --strategy ") + frontends::toString(config.strategy);
-  eval::writeTopViewPlot(outputs.stage((out / "trajectory.png").string()), layers, plot);
+  outputs.write((out / "trajectory.png").string(),
+                [&](const std::string& path) { eval::writeTopViewPlot(path, layers, plot); });
   outputs.commit();
   out_dir.keep();
 }

@@ -285,9 +285,14 @@ void runOptimize(const OptimizeOptions& options) {
   printSummary(problem, options, report);
   io::OutputFiles outputs;  // both files or neither
   if (!options.output.empty()) {
-    io::writeG2o(outputs.stage(options.output), report.result.values, problem.g2o.edges);
+    outputs.write(options.output, [&](const std::string& path) {
+      io::writeG2o(path, report.result.values, problem.g2o.edges);
+    });
   }
-  if (!options.json.empty()) writeJson(outputs.stage(options.json), problem, options, report);
+  if (!options.json.empty()) {
+    outputs.write(options.json,
+                  [&](const std::string& path) { writeJson(path, problem, options, report); });
+  }
   outputs.commit();
 }
 

@@ -249,10 +249,15 @@ void runSynth(const SynthOptions& o) {
   io::OutputDirectory out_dir(o.out);
   const std::filesystem::path dir(o.out);
   io::OutputFiles outputs;  // all four files or none
-  writeTum(outputs.stage((dir / "gt.tum").string()), gt, o.compact);
-  writeTum(outputs.stage((dir / "slam.tum").string()), slam, o.compact);
-  writeScr(outputs.stage((dir / "scr.tum").string()), scr, o.compact);
-  writeCaseYaml(outputs.stage((dir / "case.yaml").string()), o, range, drift, scr_params, errors);
+  outputs.write((dir / "gt.tum").string(),
+                [&](const std::string& path) { writeTum(path, gt, o.compact); });
+  outputs.write((dir / "slam.tum").string(),
+                [&](const std::string& path) { writeTum(path, slam, o.compact); });
+  outputs.write((dir / "scr.tum").string(),
+                [&](const std::string& path) { writeScr(path, scr, o.compact); });
+  outputs.write((dir / "case.yaml").string(), [&](const std::string& path) {
+    writeCaseYaml(path, o, range, drift, scr_params, errors);
+  });
   outputs.commit();
   out_dir.keep();
 

@@ -130,7 +130,7 @@ void writeFileAtomically(const std::string& target,
     writeAndClose(out, path, write);
     return;
   }
-  const std::string tmp_path = path + ".tmp";
+  const std::string tmp_path = path + kTemporarySuffix;
   std::ofstream out(tmp_path, std::ios::binary | std::ios::trunc);
   if (!out) throwIoError("create", tmp_path, errno);
   TemporaryFileGuard guard(tmp_path);

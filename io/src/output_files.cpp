@@ -78,6 +78,24 @@ std::string OutputFiles::stage(const std::string& requested) {
   return entry.staged;
 }
 
+void OutputFiles::write(const std::string& target,
+                        const std::function<void(const std::string&)>& write) {
+  const std::string staged = stage(target);
+  try {
+    write(staged);
+  } catch (const Error& error) {
+    std::string message = error.what();
+    for (const std::string& internal : {staged + kTemporarySuffix, staged}) {
+      const std::string quoted = "'" + internal + "'";
+      for (std::size_t at = message.find(quoted); at != std::string::npos;
+           at = message.find(quoted, at + target.size() + 2)) {
+        message.replace(at, quoted.size(), "'" + target + "'");
+      }
+    }
+    throw Error(message);
+  }
+}
+
 void OutputFiles::commit() {
   for (const Entry& entry : entries_) {
     std::error_code error;

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "lcl/core/exceptions.hpp"
+#include "lcl/io/atomic_file.hpp"
 #include "special_files.hpp"
 #include "temp_dir.hpp"
 
@@ -40,6 +41,48 @@ TEST(OutputFiles, CommitReplacesEveryTargetAndLeavesNothingElse) {
   EXPECT_EQ(readText(a), "new a\n");
   EXPECT_EQ(readText(b), "new b\n");
   EXPECT_EQ(entryCount(dir.file("")), 2u);
+}
+
+TEST(OutputFiles, AWriteThatFailsNamesTheTargetNotTheStagedFile) {
+  // The staged file's temporary cannot be created (a directory is in its place): the error
+  // names the file the user asked for, and the earlier output and the target stay as they were.
+  const TempDir dir;
+  const std::string a = dir.write("a.txt", "old a\n");
+  const std::string b = dir.write("b.txt", "old b\n");
+  fs::create_directories(dir.file(".lcl-staged-b.txt.tmp/inside"));
+  {
+    OutputFiles out;
+    out.write(a, [](const std::string& path) {
+      writeFileAtomically(path, [](std::ostream& os) { os << "new a\n"; });
+    });
+    try {
+      out.write(b, [](const std::string& path) {
+        writeFileAtomically(path, [](std::ostream& os) { os << "new b\n"; });
+      });
+      FAIL() << "expected lcl::Error";
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("cannot create '" + b + "': ", 0), 0u) << e.what();
+      EXPECT_EQ(std::string(e.what()).find(".lcl-staged"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(readText(a), "old a\n");
+  EXPECT_EQ(readText(b), "old b\n");
+  fs::remove_all(dir.file(".lcl-staged-b.txt.tmp"));
+  EXPECT_EQ(entryCount(dir.file("")), 2u);
+}
+
+TEST(OutputFiles, AWriterErrorNamingTheStagedPathTwiceNamesTheTargetTwice) {
+  const TempDir dir;
+  const std::string a = dir.file("a.g2o");
+  OutputFiles out;
+  try {
+    out.write(a, [](const std::string& path) {
+      throw Error("cannot write '" + path + "': full; '" + path + "' removed");
+    });
+    FAIL() << "expected lcl::Error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "cannot write '" + a + "': full; '" + a + "' removed");
+  }
 }
 
 TEST(OutputFiles, ATargetThatIsADirectoryReplacesNone) {

@@ -33,6 +33,9 @@ OutputTarget resolveOutputTarget(const std::string& path);
 /// output paths before a long run rather than after it.
 void checkOutputPath(const std::string& path);
 
+/// What writeFileAtomically appends to the path of the file it writes first.
+inline constexpr const char* kTemporarySuffix = ".tmp";
+
 /// Calls `write` on a stream to `<path>.tmp`, then renames it to `path` (a stream target of
 /// resolveOutputTarget is written directly). Throws lcl::Error
 /// naming the path and the system's reason if the file cannot be created, written or renamed;

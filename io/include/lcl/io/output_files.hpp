@@ -9,10 +9,13 @@
 /// received cannot be taken back if a later move fails).
 ///
 ///     OutputFiles out;
-///     writeTrajectory(out.stage("run/fused.tum"), fused, TrajectoryFormat::kTum);
-///     writeJsonFile(out.stage("run/metrics.json"), json);
+///     out.write("run/fused.tum", [&](const std::string& path) {
+///       writeTrajectory(path, fused, TrajectoryFormat::kTum);
+///     });
+///     writeJsonFile(out.stage("run/metrics.json"), json);  // errors name the staged path
 ///     out.commit();  // without it (an exception on the way) the staged files are removed
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -28,6 +31,11 @@ class OutputFiles {
   /// The path to write `target`'s new content to: `<dir>/.lcl-staged-<name>` (beside the file
   /// a symbolic link points to; for a device, FIFO or socket, in a private temporary directory).
   std::string stage(const std::string& target);
+
+  /// stage(target), then `write(staged)`. An lcl::Error it throws is rethrown (as lcl::Error)
+  /// with the staged path, and the temporary file beside it, named as `target`: the user gave
+  /// that name, and the staged one is gone once this object is.
+  void write(const std::string& target, const std::function<void(const std::string&)>& write);
 
   /// Moves every staged file onto its target. Throws lcl::Error naming the path and the
   /// reason, with every target as before the call, if a staged file is missing, a target is a
