@@ -140,18 +140,31 @@ class FragilePrior final : public Factor {
   SE3 at_;
 };
 
+/// Relinearization every third update, and a reorder due as soon as the fill grows by 5 %.
+IncrementalSmootherParams reorderingSoon() {
+  IncrementalSmootherParams params;
+  params.relinearize_skip = 3;
+  params.fill_growth_for_reorder = 1.05;
+  return params;
+}
+
+/// The graph's anchors and factors but its last one, the loop closure whose update then makes
+/// a reorder due.
+std::vector<FactorPtr> allButTheClosure(const testing::TestGraph& g) {
+  std::vector<FactorPtr> first = g.anchors;
+  first.insert(first.end(), g.factors.begin(), g.factors.end() - 1);
+  return first;
+}
+
 TEST(IncrementalSmoother, ForeignExceptionInAReorderLeavesItToTheStep) {
   // The reorder that the loop closure makes due would move x20 before the next step: the
   // fragile factor throws there, after the update's undo log closed. The reorder must give up
   // cleanly, and the step must then throw under the log and leave everything as it was.
   const auto g = testing::makeLoopGraph(40, 3);
-  IncrementalSmootherParams params;
+  IncrementalSmootherParams params = reorderingSoon();
   params.relinearize_threshold = 1e-9;
-  params.relinearize_skip = 3;
-  params.fill_growth_for_reorder = 1.05;
   IncrementalSmoother smoother(params);
-  std::vector<FactorPtr> first = g.anchors;
-  first.insert(first.end(), g.factors.begin(), g.factors.end() - 1);
+  std::vector<FactorPtr> first = allButTheClosure(g);
   first.push_back(std::make_shared<FragilePrior>(Key(20), g.initial.at<SE3>(Key(20))));
   smoother.update(first, g.initial);
   const UpdateResult closing = smoother.update({g.factors.back()}, Values());
@@ -195,13 +208,9 @@ TEST(IncrementalSmoother, AReorderRelinearizesOnlyTheFactorsOfMovedVariables) {
   // Without removed factors a reorder permutes H: the prior on x0, which does not move, is
   // linearized by the update's check and its accumulation only.
   const auto g = testing::makeLoopGraph(40, 3);
-  IncrementalSmootherParams params;
-  params.relinearize_skip = 3;
-  params.fill_growth_for_reorder = 1.05;
-  IncrementalSmoother smoother(params);
+  IncrementalSmoother smoother(reorderingSoon());
   int linearizations = 0;
-  std::vector<FactorPtr> first = g.anchors;
-  first.insert(first.end(), g.factors.begin(), g.factors.end() - 1);
+  std::vector<FactorPtr> first = allButTheClosure(g);
   first.push_back(
       std::make_shared<CountingPrior>(Key(0), g.initial.at<SE3>(Key(0)), &linearizations, 100));
   smoother.update(first, g.initial);
@@ -213,13 +222,9 @@ TEST(IncrementalSmoother, AFailedReorderIsNotRetriedAtEveryStep) {
   // A removed factor makes the reorder rebuild H from every factor, and the prior on x0
   // throws at its third linearization (the first two: the update's check and accumulation).
   const auto g = testing::makeLoopGraph(40, 3);
-  IncrementalSmootherParams params;
-  params.relinearize_skip = 3;
-  params.fill_growth_for_reorder = 1.05;
-  IncrementalSmoother smoother(params);
+  IncrementalSmoother smoother(reorderingSoon());
   int linearizations = 0;
-  std::vector<FactorPtr> first = g.anchors;
-  first.insert(first.end(), g.factors.begin(), g.factors.end() - 1);
+  std::vector<FactorPtr> first = allButTheClosure(g);
   first.push_back(std::make_shared<PriorFactor>(Key(39), g.initial.at<SE3>(Key(39)), kOdo));
   first.push_back(
       std::make_shared<CountingPrior>(Key(0), g.initial.at<SE3>(Key(0)), &linearizations, 3));
