@@ -60,11 +60,13 @@ OptimizationResult optimizeLevenbergMarquardt(const FactorGraph& graph, const Va
         system.retract(result.values, dx, candidate);
         new_error = internal::checkedError(graph, candidate);
         accepted = new_error < error;
-        // The least damped step of the iteration failed, and the quadratic model gives it no
-        // more than the tolerance: the error is at its minimum up to rounding.
-        if (!accepted && first_trial) {
-          at_minimum = internal::hasConverged(error, error - system.modelDecrease(dx),
-                                              params.relative_error_tol, params.absolute_error_tol);
+        // The first step of the iteration that could be tried failed, with little damping, and
+        // the quadratic model predicts it no more decrease than the tolerances: the error is at
+        // its minimum up to rounding.
+        if (!accepted && first_trial && (undamped_trial || lambda <= params.lambda_initial)) {
+          const double predicted = system.modelDecrease(dx);
+          at_minimum = predicted <= params.absolute_error_tol ||
+                       predicted <= params.relative_error_tol * error;
         }
         first_trial = false;
       }

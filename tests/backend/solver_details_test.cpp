@@ -67,21 +67,54 @@ TEST(LevenbergMarquardt, BothLambdaRulesReachTheSameOptimum) {
 }
 
 TEST(LevenbergMarquardt, StartedAtTheOptimumItReportsConvergence) {
-  // From an optimum found with tight tolerances, no step can lower the error by more than
-  // rounding: that is convergence, not a failure to decrease.
+  // Measurements that the start meets exactly: the error is 0 and no step can lower it. That
+  // is convergence, not a failure to decrease.
+  FactorGraph graph;
+  Values at_optimum;
+  const SE3 step(SO3::Exp(Vector3(0, 0, 0.5)), Vector3(1, 0, 0));
+  graph.emplace<PriorFactor>(X(0), SE3(), NoiseModel::Isotropic(6, 0.1));
+  at_optimum.insert(X(0), SE3());
+  for (int k = 1; k < 5; ++k) {
+    graph.emplace<BetweenFactor>(X(k - 1), X(k), SE3(), NoiseModel::Isotropic(6, 0.1));
+    at_optimum.insert(X(k), SE3());
+  }
+  ASSERT_EQ(graph.error(at_optimum), 0.0);
+  const OptimizationResult result = optimizeLevenbergMarquardt(graph, at_optimum);
+  EXPECT_EQ(result.summary.termination, Termination::kConverged) << result.summary.message;
+  EXPECT_EQ(result.summary.final_error, 0.0);
+  // And from the tight optimum of noisy grids, where rounding decides whether a step helps.
   LevenbergMarquardtParams tight;
   tight.relative_error_tol = 1e-12;
   tight.absolute_error_tol = 1e-12;
-  int at_minimum = 0;
   for (unsigned seed = 1; seed <= 8; ++seed) {
     const TestProblem p = grid(4, 3, 2, 0.02, seed);
     const OptimizationResult optimum = optimizeLevenbergMarquardt(p.graph, p.initial, tight);
     const OptimizationResult again = optimizeLevenbergMarquardt(p.graph, optimum.values, tight);
     EXPECT_EQ(again.summary.termination, Termination::kConverged) << again.summary.message;
     EXPECT_LE(again.summary.final_error, optimum.summary.final_error);
-    if (again.summary.message.rfind("predicted", 0) == 0) ++at_minimum;
   }
-  EXPECT_GT(at_minimum, 0) << "no start where the first step failed";
+}
+
+TEST(LevenbergMarquardt, AFailedFirstStepFarFromTheOptimumIsNotConvergence) {
+  // A chain with a prior: the linear model reaches zero error, so a step that fails by
+  // nonlinearity still predicts a large decrease, and must not end the solve as converged.
+  const SE3 step(SO3::Exp(Vector3(0, 0, 0.5)), Vector3(1, 0, 0));
+  for (unsigned seed = 1; seed <= 30; ++seed) {
+    std::mt19937 rng(seed);
+    FactorGraph graph;
+    Values start;
+    graph.emplace<PriorFactor>(X(0), SE3(), NoiseModel::Isotropic(6, 1e-2));
+    SE3 truth;
+    for (int k = 0; k < 12; ++k) {
+      if (k > 0) graph.emplace<BetweenFactor>(X(k - 1), X(k), step, NoiseModel::Isotropic(6, 0.1));
+      start.insert(X(k), truth.retract(randomTangent(rng, 1.2, 3.0)));
+      truth = truth * step;
+    }
+    const OptimizationResult result = optimizeLevenbergMarquardt(graph, start);
+    if (result.summary.message.rfind("predicted", 0) == 0) {
+      EXPECT_LT(result.summary.final_error, 1e-6) << "seed " << seed << " stopped early";
+    }
+  }
 }
 
 TEST(GaussNewton, ReportsIterationsAndTime) {
