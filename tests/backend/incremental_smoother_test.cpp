@@ -2,6 +2,7 @@
 // after factor removal, and its marginals match the batch ones.
 #include <gtest/gtest.h>
 
+#include <random>
 #include <string>
 
 #include "incremental_test_graphs.hpp"
@@ -181,6 +182,48 @@ TEST(IncrementalSmoother, ReorderWaitsForARelinearizationStepAndMakesItsMoves) {
   }
   EXPECT_LT(maxPoseDifference(reordering.estimate(), natural.estimate()), 1e-8);
   EXPECT_NEAR(reordering.error(), natural.error(), 1e-9 * natural.error());
+}
+
+TEST(IncrementalSmoother, ReordersAmongPosesAndLandmarksMatchTheNaturalOrdering) {
+  // Reorders permute H between 6- and 3-dimensional variables (blocks transposed when two
+  // swap) and move linearization points; the result is that of the ordering never changed.
+  const int n = 80;
+  const auto g = makeLoopGraph(n, 5);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  const NoiseModel seen_noise = NoiseModel::Diagonal(Vector3(0.05, 0.05, 0.1));
+  IncrementalSmootherParams params = tightParams(Reordering::kConstrainedColamd);
+  params.relinearize_skip = 3;
+  params.fill_growth_for_reorder = 1.02;
+  IncrementalSmoother reordering(params);
+  params.reordering = Reordering::kNatural;
+  IncrementalSmoother natural(params);
+  int reorders_moving = 0;
+  for (int i = 0; i < n; ++i) {
+    auto [factors, values] = testing::vertexUpdate(g, i);
+    // Landmark j sits beside pose 4j; poses 4j..4j+2 see it, and pose 4j+37 again.
+    for (int j = 0; 4 * j + 2 < n; ++j) {
+      if (i != 4 * j && i != 4 * j + 1 && i != 4 * j + 2 && i != 4 * j + 37) continue;
+      const Vector3 p_world = testing::circlePose(4 * j, n).translation() + Vector3(0.5, -0.3, 1);
+      const Vector3 p_body = testing::circlePose(i, n).inverse() * p_world;
+      factors.push_back(std::make_shared<test::LandmarkFactor>(
+          Key(i), symbols::L(j), p_body + Vector3(noise(rng), noise(rng), noise(rng)), seen_noise));
+      if (i == 4 * j) values.insert(symbols::L(j), Value(Vector3(p_world + Vector3(0.3, 0, 0))));
+    }
+    const UpdateResult result = reordering.update(factors, values);
+    natural.update(factors, values);
+    if (result.reordered && result.variables_relinearized > 0) ++reorders_moving;
+  }
+  EXPECT_GE(reorders_moving, 2);
+  for (int k = 0; k < 20; ++k) {  // Gauss-Newton steps, every third update
+    reordering.update({}, Values());
+    natural.update({}, Values());
+  }
+  EXPECT_NEAR(reordering.error(), natural.error(), 1e-9 * natural.error());
+  const Values a = reordering.estimate(), b = natural.estimate();
+  for (Key key : a.keys()) {
+    EXPECT_LT(localCoordinates(a.valueAt(key), b.valueAt(key)).cwiseAbs().maxCoeff(), 1e-8) << key;
+  }
 }
 
 TEST(IncrementalSmoother, VariablesRelinearizedCountsEachVariableOnce) {
