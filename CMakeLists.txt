@@ -16,6 +16,10 @@ include(GNUInstallDirs)
 include(cmake/lcl_module.cmake)
 
 if(LCL_SANITIZE)
+  # -O1 -g1 after the build type's flags: the optimization AddressSanitizer recommends, and line
+  # tables (enough for its stack traces) instead of full debug info; this halves the compile
+  # time of the Eigen-heavy files against -O2 -g.
+  add_compile_options(-O1 -g1)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
