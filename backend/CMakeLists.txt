@@ -28,6 +28,7 @@ set(LCL_BACKEND_BATCH_SOURCES
 # The incremental smoother adds its sources here.
 set(LCL_BACKEND_INCREMENTAL_SOURCES
   src/block_kernels.cpp
+  src/fill_orderings.cpp
   src/incremental_factorization.cpp
   src/incremental_ordering.cpp
   src/incremental_queries.cpp

@@ -2,7 +2,8 @@
 // batch LM optimum, and a long synthetic chain (odometry every frame, a prior every 10 frames,
 // a loop closure every 1000 frames). Prints markdown tables.
 //
-//   incremental_bench [--data DIR] [--chain N (0: none)] [--skip-g2o] [--natural] [--skip K]
+//   incremental_bench [--data DIR] [--chain N (0: none)] [--skip-g2o] [--only GRAPH] [--skip K]
+//                     [--natural | --colamd | --metis (default: the cheaper of the two)]
 //                     [--fill-growth G]
 #include <algorithm>
 #include <cstdio>
@@ -117,12 +118,20 @@ int main(int argc, char** argv) {
   std::string data = "../shared/data";
   int n = 100000;
   bool g2o = true;
+  std::string only;
   for (int a = 1; a < argc; ++a) {
     if (!std::strcmp(argv[a], "--data") && a + 1 < argc) data = argv[++a];
     if (!std::strcmp(argv[a], "--chain") && a + 1 < argc) n = std::stoi(argv[++a]);
     if (!std::strcmp(argv[a], "--skip-g2o")) g2o = false;
+    if (!std::strcmp(argv[a], "--only") && a + 1 < argc) only = argv[++a];
     if (!std::strcmp(argv[a], "--natural")) {
       g_params.reordering = IncrementalSmootherParams::Reordering::kNatural;
+    }
+    if (!std::strcmp(argv[a], "--colamd")) {
+      g_params.reordering = IncrementalSmootherParams::Reordering::kConstrainedColamd;
+    }
+    if (!std::strcmp(argv[a], "--metis")) {
+      g_params.reordering = IncrementalSmootherParams::Reordering::kConstrainedMetis;
     }
     if (!std::strcmp(argv[a], "--skip") && a + 1 < argc)
       g_params.relinearize_skip = std::stoi(argv[++a]);
@@ -139,7 +148,7 @@ int main(int argc, char** argv) {
         "error |\n");
     std::printf("| --- | --- | --- | --- | --- |\n");
     for (const char* name : {"parking-garage", "sphere2500", "torus3D"}) {
-      replayG2o(data + "/posegraph/" + name + ".g2o", name);
+      if (only.empty() || only == name) replayG2o(data + "/posegraph/" + name + ".g2o", name);
     }
   }
   if (n == 0) return 0;

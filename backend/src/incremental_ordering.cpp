@@ -1,21 +1,21 @@
-// Reordering of IncrementalSmoother: constrained minimum degree (CSYMAMD) on the block pattern
-// of H with the newest variables forced last, then H permuted (or rebuilt from the factors after
-// a removal) and L, y and delta rebuilt in full.
-#include <ccolamd.h>
-
+// Reordering of IncrementalSmoother: constrained minimum degree (CSYMAMD) or METIS nested
+// dissection on the block pattern of H with the newest variables last, then H permuted (or
+// rebuilt from the factors after a removal) and L, y and delta rebuilt in full.
 #include <algorithm>
-#include <cstdlib>
 #include <utility>
 
+#include "fill_orderings.hpp"
 #include "incremental_state.hpp"
 #include "lcl/core/exceptions.hpp"
 
 namespace lcl::backend {
 namespace {
 
-/// New-to-old permutation of the positions, or empty if CSYMAMD failed.
-std::vector<int> constrainedOrdering(const std::vector<VarNode>& nodes, std::size_t first_recent) {
+/// The block pattern of H with both triangles, the variables inserted at or after
+/// `first_recent` (the newest always among them) constrained last.
+ordering::BlockPattern blockPattern(const std::vector<VarNode>& nodes, std::size_t first_recent) {
   const int n = static_cast<int>(nodes.size());
+  ordering::BlockPattern pattern;
   std::vector<int> count(n + 1, 0);
   for (int j = 0; j < n; ++j) {
     for (int i : nodes[j].H_rows) {
@@ -23,28 +23,19 @@ std::vector<int> constrainedOrdering(const std::vector<VarNode>& nodes, std::siz
       ++count[j];
     }
   }
-  std::vector<int> p(n + 1, 0);
-  for (int j = 0; j < n; ++j) p[j + 1] = p[j] + count[j];
-  std::vector<int> A(static_cast<std::size_t>(p[n]));
-  std::vector<int> next(p.begin(), p.end() - 1);
+  pattern.column_start.assign(n + 1, 0);
+  for (int j = 0; j < n; ++j) pattern.column_start[j + 1] = pattern.column_start[j] + count[j];
+  pattern.rows.resize(static_cast<std::size_t>(pattern.column_start[n]));
+  std::vector<int> next(pattern.column_start.begin(), pattern.column_start.end() - 1);
   for (int j = 0; j < n; ++j) {
     for (int i : nodes[j].H_rows) {
-      A[next[j]++] = i;
-      A[next[i]++] = j;
+      pattern.rows[next[j]++] = i;
+      pattern.rows[next[i]++] = j;
     }
   }
-  // The variables inserted at or after `first_recent` (the newest always among them) are
-  // eliminated last.
-  std::vector<int> cmember(n, 0);
-  for (int j = 0; j < n; ++j) cmember[j] = nodes[j].serial >= first_recent ? 1 : 0;
-  std::vector<int> perm(n + 1);
-  int stats[CCOLAMD_STATS];
-  if (!csymamd(n, A.data(), p.data(), perm.data(), nullptr, stats, &std::calloc, &std::free,
-               cmember.data(), 0)) {
-    return {};
-  }
-  perm.resize(n);
-  return perm;
+  pattern.constraint.resize(n);
+  for (int j = 0; j < n; ++j) pattern.constraint[j] = nodes[j].serial >= first_recent ? 1 : 0;
+  return pattern;
 }
 
 /// Moves the off-diagonal blocks of H from the columns of `old_nodes` to those of `fresh` (the
@@ -70,17 +61,64 @@ void permuteOffDiagonal(const std::vector<VarNode>& old_nodes, const std::vector
 
 }  // namespace
 
+std::vector<int> IncrementalSmoother::State::chooseOrdering() {
+  using Reordering = IncrementalSmootherParams::Reordering;
+  const auto recent = static_cast<std::size_t>(params.recent_variables_last);
+  const ordering::BlockPattern pattern =
+      blockPattern(nodes, next_serial > recent ? next_serial - recent : 0);
+  Reordering method = params.reordering;
+  if (method == Reordering::kCheaperConstrained) {
+    // METIS takes several times as long as CSYMAMD (about 5 ms against 1 ms on torus3D), so
+    // the two are compared at every fourth reordering; in between the last winner is used.
+    constexpr int kReorderingsPerComparison = 4;
+    if (reorderings_until_comparison > 0) {
+      --reorderings_until_comparison;
+      method = cheaper_reordering;
+    } else {
+      std::vector<int> minimum_degree = ordering::minimumDegree(pattern);
+      std::vector<int> dissection = ordering::nestedDissection(pattern);
+      if (minimum_degree.empty() || dissection.empty()) {
+        return minimum_degree.empty() ? dissection : minimum_degree;
+      }
+      const bool dissection_cheaper = predictedRankUpdateBlocks(pattern, dissection) <
+                                      predictedRankUpdateBlocks(pattern, minimum_degree);
+      cheaper_reordering =
+          dissection_cheaper ? Reordering::kConstrainedMetis : Reordering::kConstrainedColamd;
+      reorderings_until_comparison = kReorderingsPerComparison - 1;
+      return dissection_cheaper ? dissection : minimum_degree;
+    }
+  }
+  return method == Reordering::kConstrainedMetis ? ordering::nestedDissection(pattern)
+                                                 : ordering::minimumDegree(pattern);
+}
+
+double IncrementalSmoother::State::predictedRankUpdateBlocks(const ordering::BlockPattern& pattern,
+                                                             const std::vector<int>& perm) const {
+  const std::vector<double> path = ordering::pathBlocks(pattern, perm);
+  std::vector<int> new_position(perm.size());
+  for (std::size_t p = 0; p < perm.size(); ++p) new_position[perm[p]] = static_cast<int>(p);
+  double blocks = 0.0;
+  for (FactorId id = first_factor_since_order; id < factors.size(); ++id) {
+    const FactorSlot& slot = factors[id];
+    if (!slot.factor || slot.count == 0) continue;
+    int first = factor_positions[slot.begin];
+    for (std::uint32_t q = 1; q < slot.count; ++q) {
+      const int j = factor_positions[slot.begin + q];
+      if (new_position[j] < new_position[first]) first = j;
+    }
+    blocks += path[first];
+  }
+  return blocks;
+}
+
 bool IncrementalSmoother::State::reorderDue() const {
-  return params.reordering == IncrementalSmootherParams::Reordering::kConstrainedColamd &&
-         num_H_blocks > 0 && fill_at_last_order > 0 &&
-         fill() > params.fill_growth_for_reorder * fill_at_last_order;
+  return params.reordering != IncrementalSmootherParams::Reordering::kNatural && num_H_blocks > 0 &&
+         fill_at_last_order > 0 && fill() > params.fill_growth_for_reorder * fill_at_last_order;
 }
 
 bool IncrementalSmoother::State::reorder(const std::vector<RelinearizationMove>& moves) {
   if (nodes.size() < 2) return false;
-  const auto recent = static_cast<std::size_t>(params.recent_variables_last);
-  const std::vector<int> perm =
-      constrainedOrdering(nodes, next_serial > recent ? next_serial - recent : 0);
+  const std::vector<int> perm = chooseOrdering();
   if (perm.empty()) return false;
   const int n = static_cast<int>(nodes.size());
   std::vector<int> new_position(n);
@@ -158,6 +196,7 @@ bool IncrementalSmoother::State::reorder(const std::vector<RelinearizationMove>&
   backSubstitute({}, true);
   fill_at_last_order = fill();
   factors_removed_since_order = false;
+  first_factor_since_order = factors.size();
   return true;
 }
 

@@ -10,6 +10,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "fill_orderings.hpp"
 #include "lcl/backend/incremental_smoother.hpp"
 
 namespace lcl::backend {
@@ -145,6 +146,12 @@ struct IncrementalSmoother::State {
   std::size_t num_L_blocks = 0;
   double fill_at_last_order = 0;             // num_L_blocks / num_H_blocks right after ordering
   bool factors_removed_since_order = false;  // H may hold structural zeros
+  FactorId first_factor_since_order = 0;     // the factors the next ordering is chosen for
+  // kCheaperConstrained: the ordering that won the last comparison, and how many reorderings
+  // use it before the next comparison.
+  IncrementalSmootherParams::Reordering cheaper_reordering =
+      IncrementalSmootherParams::Reordering::kConstrainedColamd;
+  int reorderings_until_comparison = 0;
 
   // Undo log and per-update marks (stamps avoid O(n) clears).
   Journal journal;
@@ -199,6 +206,13 @@ struct IncrementalSmoother::State {
   double fill() const {
     return static_cast<double>(num_L_blocks) / static_cast<double>(num_H_blocks);
   }
+  /// The reordering's new-to-old permutation by `params.reordering`, or empty if it failed.
+  /// (kCheaperConstrained: comparing the two at every fourth call.)
+  std::vector<int> chooseOrdering();
+  /// Nonzero blocks of L on the elimination-tree paths of the factors added since the last
+  /// ordering (from each one's first variable) in the ordering `perm` of `pattern`.
+  double predictedRankUpdateBlocks(const ordering::BlockPattern& pattern,
+                                   const std::vector<int>& perm) const;
   /// Whether the ordering is due: constrained reordering chosen and the fill grown by
   /// `fill_growth_for_reorder` since the last ordering.
   bool reorderDue() const;

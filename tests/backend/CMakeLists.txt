@@ -13,6 +13,7 @@ lcl_add_test(lcl_backend_tests
 lcl_add_test(lcl_incremental_tests
   SOURCES
     block_kernels_test.cpp
+    fill_orderings_test.cpp
     incremental_errors_test.cpp
     incremental_rank_update_test.cpp
     incremental_smoother_test.cpp

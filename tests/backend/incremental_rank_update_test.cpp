@@ -71,7 +71,9 @@ TEST_P(RankUpdate, EqualsRecomputationAfterEveryUpdate) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Orderings, RankUpdate,
-                         ::testing::Values(Reordering::kNatural, Reordering::kConstrainedColamd),
+                         ::testing::Values(Reordering::kNatural, Reordering::kConstrainedColamd,
+                                           Reordering::kConstrainedMetis,
+                                           Reordering::kCheaperConstrained),
                          testing::orderingName);
 
 TEST(RankUpdate, CheaperChoiceEqualsRecomputation) {

@@ -129,7 +129,9 @@ TEST_P(IncrementalOrdering, RemovedPriorEqualsBatchWithoutIt) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Orderings, IncrementalOrdering,
-                         ::testing::Values(Reordering::kNatural, Reordering::kConstrainedColamd),
+                         ::testing::Values(Reordering::kNatural, Reordering::kConstrainedColamd,
+                                           Reordering::kConstrainedMetis,
+                                           Reordering::kCheaperConstrained),
                          testing::orderingName);
 
 TEST(IncrementalSmoother, ReorderAfterARemovedLoopClosureEqualsBatchWithoutIt) {
@@ -356,6 +358,47 @@ TEST(IncrementalSmootherParams, ValidateNamesTheField) {
           << e.what();
     }
   }
+}
+
+TEST(IncrementalSmoother, OnLongLoopsNestedDissectionChangesFewerColumns) {
+  // Three laps of a circle, each pose tied to the one a lap before (a parking garage's levels):
+  // its loops span 150 poses, where nested dissection keeps the elimination tree shallow and
+  // the fill low as poses are appended, so it reorders less often than minimum degree.
+  const int lap = 150, n = 3 * lap;
+  const NoiseModel noise = NoiseModel::Isotropic(6, 0.1);
+  const auto pose = [&](int i) { return testing::circlePose(i % lap, lap); };
+  IncrementalSmootherParams params;
+  params.relinearize_threshold = 10.0;  // the ordering alone decides the work
+  std::vector<std::size_t> changed;
+  std::vector<Values> estimates;
+  for (Reordering reordering : {Reordering::kConstrainedColamd, Reordering::kConstrainedMetis,
+                                Reordering::kCheaperConstrained}) {
+    params.reordering = reordering;
+    IncrementalSmoother smoother(params);
+    std::size_t columns = 0;
+    for (int i = 0; i < n; ++i) {
+      std::vector<FactorPtr> factors;
+      if (i == 0) factors.push_back(std::make_shared<PriorFactor>(Key(0), pose(0), noise));
+      if (i > 0) {
+        factors.push_back(std::make_shared<BetweenFactor>(Key(i - 1), Key(i),
+                                                          pose(i - 1).between(pose(i)), noise));
+      }
+      if (i >= lap) {
+        factors.push_back(std::make_shared<BetweenFactor>(Key(i - lap), Key(i), SE3(), noise));
+      }
+      Values values;
+      values.insert(Key(i), pose(i));
+      columns += smoother.update(factors, values).variables_reeliminated;
+    }
+    changed.push_back(columns);
+    estimates.push_back(smoother.estimate());
+  }
+  // Measured: 62393, 17778 and 46615 columns. The choice predicts from the factors since the
+  // last ordering and does not foresee how soon the fill calls for the next one.
+  EXPECT_LT(3 * changed[1], changed[0]);
+  EXPECT_LT(changed[2], changed[0]);
+  EXPECT_LT(maxPoseDifference(estimates[0], estimates[1]), 1e-8);
+  EXPECT_LT(maxPoseDifference(estimates[0], estimates[2]), 1e-8);
 }
 
 }  // namespace

@@ -122,10 +122,20 @@ inline VertexUpdate vertexUpdate(const TestGraph& g, int i) {
   return update;
 }
 
-/// "Natural" or "Colamd", for INSTANTIATE_TEST_SUITE_P.
+/// The reordering's name, for INSTANTIATE_TEST_SUITE_P.
 inline std::string orderingName(
     const ::testing::TestParamInfo<IncrementalSmootherParams::Reordering>& info) {
-  return info.param == IncrementalSmootherParams::Reordering::kNatural ? "Natural" : "Colamd";
+  switch (info.param) {
+    case IncrementalSmootherParams::Reordering::kCheaperConstrained:
+      return "Cheaper";
+    case IncrementalSmootherParams::Reordering::kConstrainedColamd:
+      return "Colamd";
+    case IncrementalSmootherParams::Reordering::kConstrainedMetis:
+      return "Metis";
+    case IncrementalSmootherParams::Reordering::kNatural:
+      return "Natural";
+  }
+  return "Unknown";
 }
 
 /// Largest tangent distance between the poses of two Values over the same keys.

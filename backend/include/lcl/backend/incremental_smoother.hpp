@@ -69,16 +69,23 @@ struct IncrementalSmootherParams {
   FactorInsertion factor_insertion = FactorInsertion::kCheaper;
 
   /// Ordering of the variables in the factorization.
+  /// The constrained ones keep the `recent_variables_last` newest variables last and are
+  /// recomputed (and the factor rebuilt) when the fill has grown by `fill_growth_for_reorder`,
+  /// at the end of the update before the next relinearization step; the rebuild makes that
+  /// step's moves of the linearization point first.
   enum class Reordering {
-    /// Constrained minimum degree (SuiteSparse CSYMAMD) with the `recent_variables_last`
-    /// newest variables forced last, recomputed (and the factor rebuilt) when the fill has grown
-    /// by `fill_growth_for_reorder`, at the end of the update before the next relinearization
-    /// step; the rebuild makes that step's moves of the linearization point first.
+    /// Whichever of the two below predicts fewer block products for rank-updating the factors
+    /// added since the last ordering (their elimination-tree paths in each ordering).
+    kCheaperConstrained,
+    /// Constrained minimum degree (SuiteSparse CSYMAMD).
     kConstrainedColamd,
+    /// METIS nested dissection (through CHOLMOD), the newest variables then moved last: a
+    /// shallower elimination tree on graphs with long loops (parking-garage).
+    kConstrainedMetis,
     /// Insertion order, never changed: newest last. Optimal for chains with few loops.
     kNatural,
   };
-  Reordering reordering = Reordering::kConstrainedColamd;
+  Reordering reordering = Reordering::kCheaperConstrained;
   /// Reorder when the number of nonzero blocks of L per block of H has grown by this factor
   /// since the last ordering (> 1).
   double fill_growth_for_reorder = 1.2;
