@@ -35,9 +35,15 @@ std::vector<int> nestedDissection(const BlockPattern& pattern) {
   if (!matrix) return {};
   std::copy(pattern.column_start.begin(), pattern.column_start.end(), static_cast<int*>(matrix->p));
   std::copy(pattern.rows.begin(), pattern.rows.end(), static_cast<int*>(matrix->i));
-  std::vector<int> perm(n);
+  std::vector<int> perm(n, -1);
   if (!cholmod_metis(matrix.get(), nullptr, 0, /*postorder=*/1, perm.data(), common.get())) {
     return {};
+  }
+  // CHOLMOD does not check METIS_NodeND's own return code: make sure this is a permutation.
+  std::vector<char> seen(n, 0);
+  for (int j : perm) {
+    if (j < 0 || j >= n || seen[j]) return {};
+    seen[j] = 1;
   }
   std::stable_partition(perm.begin(), perm.end(),
                         [&](int j) { return pattern.constraint[j] == 0; });

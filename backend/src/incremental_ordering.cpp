@@ -88,8 +88,13 @@ std::vector<int> IncrementalSmoother::State::chooseOrdering() {
       return dissection_cheaper ? dissection : minimum_degree;
     }
   }
-  return method == Reordering::kConstrainedMetis ? ordering::nestedDissection(pattern)
-                                                 : ordering::minimumDegree(pattern);
+  // If the chosen one fails, the other.
+  std::vector<int> perm = method == Reordering::kConstrainedMetis
+                              ? ordering::nestedDissection(pattern)
+                              : ordering::minimumDegree(pattern);
+  if (!perm.empty()) return perm;
+  return method == Reordering::kConstrainedMetis ? ordering::minimumDegree(pattern)
+                                                 : ordering::nestedDissection(pattern);
 }
 
 double IncrementalSmoother::State::predictedRankUpdateBlocks(const ordering::BlockPattern& pattern,

@@ -206,8 +206,9 @@ struct IncrementalSmoother::State {
   double fill() const {
     return static_cast<double>(num_L_blocks) / static_cast<double>(num_H_blocks);
   }
-  /// The reordering's new-to-old permutation by `params.reordering`, or empty if it failed.
-  /// (kCheaperConstrained: comparing the two at every fourth call.)
+  /// The reordering's new-to-old permutation by `params.reordering` (the other ordering if
+  /// that one fails), or empty if both failed. kCheaperConstrained compares the two at every
+  /// fourth call and updates its choice even if the reorder then fails.
   std::vector<int> chooseOrdering();
   /// Nonzero blocks of L on the elimination-tree paths of the factors added since the last
   /// ordering (from each one's first variable) in the ordering `perm` of `pattern`.
@@ -219,8 +220,8 @@ struct IncrementalSmoother::State {
   /// Recomputes a fill-reducing ordering with the newest variables last and rebuilds the factor,
   /// after moving the linearization points by `moves` (H is permuted and only the factors on
   /// moved variables relinearized, unless a factor was removed since the last ordering: then
-  /// every factor is). Returns false (state unchanged, the moves not made) if the rebuilt
-  /// factor would be singular or a factor throws.
+  /// every factor is). Returns false (state unchanged but for the choice of chooseOrdering(),
+  /// the moves not made) if the rebuilt factor would be singular or a factor throws.
   bool reorder(const std::vector<RelinearizationMove>& moves);
   /// Throws IndeterminantSystem for the column at `j`.
   [[noreturn]] void throwIndeterminant(int j) const;

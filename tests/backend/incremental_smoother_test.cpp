@@ -363,40 +363,61 @@ TEST(IncrementalSmootherParams, ValidateNamesTheField) {
 TEST(IncrementalSmoother, OnLongLoopsNestedDissectionChangesFewerColumns) {
   // Three laps of a circle, each pose tied to the one a lap before (a parking garage's levels):
   // its loops span 150 poses, where nested dissection keeps the elimination tree shallow and
-  // the fill low as poses are appended, so it reorders less often than minimum degree.
+  // the fill low as poses are appended, so it also reorders less often than minimum degree.
   const int lap = 150, n = 3 * lap;
   const NoiseModel noise = NoiseModel::Isotropic(6, 0.1);
   const auto pose = [&](int i) { return testing::circlePose(i % lap, lap); };
+  std::mt19937 rng(4);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  const auto measured = [&](const SE3& truth) {
+    Vector6 xi;
+    for (int e = 0; e < 6; ++e) xi[e] = 0.02 * unit(rng);
+    return truth * SE3::Exp(xi);
+  };
+  std::vector<FactorPtr> factors{std::make_shared<PriorFactor>(Key(0), pose(0), noise)};
+  for (int i = 1; i < n; ++i) {
+    factors.push_back(std::make_shared<BetweenFactor>(
+        Key(i - 1), Key(i), measured(pose(i - 1).between(pose(i))), noise));
+    if (i >= lap) {
+      factors.push_back(
+          std::make_shared<BetweenFactor>(Key(i - lap), Key(i), measured(SE3()), noise));
+    }
+  }
   IncrementalSmootherParams params;
   params.relinearize_threshold = 10.0;  // the ordering alone decides the work
-  std::vector<std::size_t> changed;
+  params.wildfire_threshold = 0;        // and every delta is exact
+  std::vector<std::size_t> changed, reorders;
   std::vector<Values> estimates;
   for (Reordering reordering : {Reordering::kConstrainedColamd, Reordering::kConstrainedMetis,
                                 Reordering::kCheaperConstrained}) {
     params.reordering = reordering;
     IncrementalSmoother smoother(params);
-    std::size_t columns = 0;
-    for (int i = 0; i < n; ++i) {
-      std::vector<FactorPtr> factors;
-      if (i == 0) factors.push_back(std::make_shared<PriorFactor>(Key(0), pose(0), noise));
-      if (i > 0) {
-        factors.push_back(std::make_shared<BetweenFactor>(Key(i - 1), Key(i),
-                                                          pose(i - 1).between(pose(i)), noise));
-      }
-      if (i >= lap) {
-        factors.push_back(std::make_shared<BetweenFactor>(Key(i - lap), Key(i), SE3(), noise));
+    std::size_t columns = 0, reordered = 0;
+    for (int i = 0, next = 0; i < n; ++i) {
+      std::vector<FactorPtr> update;
+      // Every factor whose newest variable is x_i: the prior, odometry and the loop closure.
+      for (; next < static_cast<int>(factors.size()) &&
+             static_cast<int>(factors[next]->keys().back().index()) == i;
+           ++next) {
+        update.push_back(factors[next]);
       }
       Values values;
       values.insert(Key(i), pose(i));
-      columns += smoother.update(factors, values).variables_reeliminated;
+      const UpdateResult result = smoother.update(update, values);
+      columns += result.variables_reeliminated;
+      reordered += result.reordered ? 1 : 0;
     }
     changed.push_back(columns);
+    reorders.push_back(reordered);
     estimates.push_back(smoother.estimate());
   }
-  // Measured: 62393, 17778 and 46615 columns. The choice predicts from the factors since the
-  // last ordering and does not foresee how soon the fill calls for the next one.
+  // Measured: 62393, 17778 and 46615 columns; 188, 29 and 110 reorders. The choice predicts
+  // from the factors since the last ordering and does not foresee how soon the fill calls for
+  // the next one.
   EXPECT_LT(3 * changed[1], changed[0]);
   EXPECT_LT(changed[2], changed[0]);
+  EXPECT_LT(3 * reorders[1], reorders[0]);
+  // The same linear system in each ordering: the same estimate up to rounding.
   EXPECT_LT(maxPoseDifference(estimates[0], estimates[1]), 1e-8);
   EXPECT_LT(maxPoseDifference(estimates[0], estimates[2]), 1e-8);
 }

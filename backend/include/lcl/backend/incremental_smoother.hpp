@@ -75,12 +75,13 @@ struct IncrementalSmootherParams {
   /// step's moves of the linearization point first.
   enum class Reordering {
     /// Whichever of the two below predicts fewer block products for rank-updating the factors
-    /// added since the last ordering (their elimination-tree paths in each ordering).
+    /// added since the last ordering (their elimination-tree paths in each ordering), compared
+    /// at every fourth reorder; in between the last one chosen.
     kCheaperConstrained,
     /// Constrained minimum degree (SuiteSparse CSYMAMD).
     kConstrainedColamd,
-    /// METIS nested dissection (through CHOLMOD), the newest variables then moved last: a
-    /// shallower elimination tree on graphs with long loops (parking-garage).
+    /// METIS nested dissection (through CHOLMOD), the newest variables then moved last (in
+    /// METIS's order): a shallower elimination tree on graphs with long loops (parking-garage).
     kConstrainedMetis,
     /// Insertion order, never changed: newest last. Optimal for chains with few loops.
     kNatural,
