@@ -66,6 +66,10 @@ std::vector<int> IncrementalSmoother::State::chooseOrdering() {
   const auto recent = static_cast<std::size_t>(params.recent_variables_last);
   const ordering::BlockPattern pattern =
       blockPattern(nodes, next_serial > recent ? next_serial - recent : 0);
+  const auto order = [&](Reordering method) {
+    return method == Reordering::kConstrainedMetis ? ordering::nestedDissection(pattern)
+                                                   : ordering::minimumDegree(pattern);
+  };
   Reordering method = params.reordering;
   if (method == Reordering::kCheaperConstrained) {
     // METIS takes several times as long as CSYMAMD (about 5 ms against 1 ms on torus3D), so
@@ -88,30 +92,26 @@ std::vector<int> IncrementalSmoother::State::chooseOrdering() {
       return dissection_cheaper ? dissection : minimum_degree;
     }
   }
-  // If the chosen one fails, the other.
-  std::vector<int> perm = method == Reordering::kConstrainedMetis
-                              ? ordering::nestedDissection(pattern)
-                              : ordering::minimumDegree(pattern);
+  std::vector<int> perm = order(method);
   if (!perm.empty()) return perm;
-  return method == Reordering::kConstrainedMetis ? ordering::minimumDegree(pattern)
-                                                 : ordering::nestedDissection(pattern);
+  return order(method == Reordering::kConstrainedMetis ? Reordering::kConstrainedColamd
+                                                       : Reordering::kConstrainedMetis);
 }
 
 double IncrementalSmoother::State::predictedRankUpdateBlocks(const ordering::BlockPattern& pattern,
                                                              const std::vector<int>& perm) const {
   const std::vector<double> path = ordering::pathBlocks(pattern, perm);
-  std::vector<int> new_position(perm.size());
-  for (std::size_t p = 0; p < perm.size(); ++p) new_position[perm[p]] = static_cast<int>(p);
   double blocks = 0.0;
   for (FactorId id = first_factor_since_order; id < factors.size(); ++id) {
     const FactorSlot& slot = factors[id];
-    if (!slot.factor || slot.count == 0) continue;
-    int first = factor_positions[slot.begin];
-    for (std::uint32_t q = 1; q < slot.count; ++q) {
-      const int j = factor_positions[slot.begin + q];
-      if (new_position[j] < new_position[first]) first = j;
+    if (!slot.factor) continue;
+    // A factor's variables form a clique in H, so the others are ancestors of the one ordered
+    // first: the longest of their paths is that one's.
+    double longest = 0.0;
+    for (std::uint32_t q = 0; q < slot.count; ++q) {
+      longest = std::max(longest, path[factor_positions[slot.begin + q]]);
     }
-    blocks += path[first];
+    blocks += longest;
   }
   return blocks;
 }
