@@ -165,9 +165,12 @@ FuseInputs readInputs(const FuseOptions& o) {
 }
 
 frontends::FusionConfig makeConfig(const FuseOptions& o) {
+  std::optional<frontends::StrategyKind> strategy;
+  if (!o.strategy.empty()) strategy = frontends::parseStrategyKind(o.strategy);
   frontends::FusionConfig c =
-      o.config.empty() ? frontends::FusionConfig{} : frontends::loadFusionConfig(o.config);
-  if (!o.strategy.empty()) c.strategy = frontends::parseStrategyKind(o.strategy);
+      o.config.empty()
+          ? frontends::FusionConfig::defaultsFor(strategy.value_or(frontends::StrategyKind::kDense))
+          : frontends::loadFusionConfig(o.config, strategy);
   if (o.interval > 0) c.interval_frames = o.interval;
   if (o.anchor == "gt-first") c.fusion.anchor_mode = frontends::AnchorMode::kGroundTruthFirst;
   if (o.anchor == "estimate") c.fusion.anchor_mode = frontends::AnchorMode::kEstimate;
@@ -362,7 +365,9 @@ void addFuseCommand(CLI::App& app) {
                   "times file of a KITTI --gt file (without it: paired by index)");
   cmd->add_option("--loops", options->loops, "loop closures (g2o EDGE_SE3:QUAT, frame indices)");
   cmd->add_option("--config", options->config, "YAML configuration (config/fusion.yaml)");
-  cmd->add_option("--strategy", options->strategy, "dense|interval|turning|uncertainty|none")
+  cmd->add_option("--strategy", options->strategy,
+                  "dense|interval|turning|uncertainty|none (the config's keys are read over "
+                  "this strategy's defaults)")
       ->check(CLI::IsMember({"dense", "interval", "turning", "uncertainty", "none"}));
   cmd->add_option("--interval", options->interval, "N of the interval strategy")
       ->check(positiveInteger());
@@ -375,7 +380,7 @@ void addFuseCommand(CLI::App& app) {
   cmd->add_option("--max-query-fraction", options->max_query_fraction,
                   "SCR query budget: the localizer is asked on at most this fraction of the "
                   "frames so far, the anchor's samples first (0: none; the config's "
-                  "max_query_fraction, default 0)")
+                  "max_query_fraction, default 0; turning 0.005)")
       ->check(fractionNumber());
   cmd->add_option("--body-extrinsic", options->body_extrinsic,
                   "T_bodySlam_bodyScr: pose of the SCR and ground-truth body in the SLAM body, "

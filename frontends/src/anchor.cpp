@@ -31,6 +31,50 @@ SE3 averageAnchor(const std::vector<const AnchorSample*>& inliers) {
   return SE3(R_world_odom, sum_t / static_cast<double>(inliers.size()));
 }
 
+/// Gauss-Newton from the average on the positions and rotations of the inliers, each
+/// residual scaled by its tolerance. Samples spread along the drive fix the rotation through
+/// their positions (1 m over 100 m is 0.01 rad) far better than SCR rotations do.
+SE3 fitAnchor(const std::vector<const AnchorSample*>& inliers, const AnchorParams& params) {
+  SE3 T_world_odom = averageAnchor(inliers);
+  const double w_t = 1.0 / (params.translation_tol_m * params.translation_tol_m);
+  const double w_r = 1.0 / (params.rotation_tol_rad * params.rotation_tol_rad);
+  constexpr int kMaxIterations = 10;
+  for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
+    // Perturbation R <- Exp(phi) R, t <- t + dt, in [phi; dt] order.
+    Matrix6 H = Matrix6::Zero();
+    Vector6 g = Vector6::Zero();
+    for (const AnchorSample* s : inliers) {
+      const Vector3 p_world = T_world_odom.rotation() * s->T_odom_body.translation();
+      const Vector3 r_t = p_world + T_world_odom.translation() - s->T_world_body.translation();
+      Eigen::Matrix<double, 3, 6> J_t;
+      J_t << -SO3::hat(p_world), Matrix3::Identity();
+      const Vector3 r_r = (T_world_odom.rotation() * s->T_odom_body.rotation() *
+                           s->T_world_body.rotation().inverse())
+                              .Log();
+      Eigen::Matrix<double, 3, 6> J_r;
+      J_r << SO3::leftJacobianInverse(r_r), Matrix3::Zero();
+      H += w_t * J_t.transpose() * J_t + w_r * J_r.transpose() * J_r;
+      g += w_t * J_t.transpose() * r_t + w_r * J_r.transpose() * r_r;
+    }
+    const Vector6 delta = -H.ldlt().solve(g);
+    if (!delta.allFinite()) break;
+    T_world_odom = SE3(SO3::Exp(delta.head<3>()) * T_world_odom.rotation(),
+                       T_world_odom.translation() + delta.tail<3>());
+    if (delta.norm() < 1e-12) break;
+  }
+  return T_world_odom;
+}
+
+std::vector<const AnchorSample*> agreeing(const SE3& T_world_odom,
+                                          const std::vector<AnchorSample>& samples,
+                                          const AnchorParams& params) {
+  std::vector<const AnchorSample*> inliers;
+  for (const AnchorSample& sample : samples) {
+    if (agrees(T_world_odom, sample, params)) inliers.push_back(&sample);
+  }
+  return inliers;
+}
+
 }  // namespace
 
 void AnchorParams::validate() const {
@@ -61,11 +105,8 @@ AnchorResult estimateAnchor(const std::vector<AnchorSample>& samples, const Anch
   AnchorResult result;
   std::vector<const AnchorSample*> best;
   for (const AnchorSample& proposal : samples) {
-    const SE3 T_world_odom = proposal.T_world_body * proposal.T_odom_body.inverse();
-    std::vector<const AnchorSample*> inliers;
-    for (const AnchorSample& sample : samples) {
-      if (agrees(T_world_odom, sample, params)) inliers.push_back(&sample);
-    }
+    std::vector<const AnchorSample*> inliers =
+        agreeing(proposal.T_world_body * proposal.T_odom_body.inverse(), samples, params);
     if (inliers.size() > best.size()) best = std::move(inliers);
   }
   const std::size_t needed = std::max<std::size_t>(params.min_inliers, samples.size() / 2 + 1);
@@ -75,11 +116,24 @@ AnchorResult estimateAnchor(const std::vector<AnchorSample>& samples, const Anch
                      ", need " + std::to_string(needed);
     return result;
   }
-  result.T_world_odom = averageAnchor(best);
-  // The average may shift a borderline sample out; keep those that agree with it.
-  for (const AnchorSample* s : best) {
-    if (agrees(result.T_world_odom, *s, params)) result.inlier_frames.push_back(s->frame);
+  // The fit may move a borderline sample in or out: fit again to those that agree with it,
+  // until the set stays (a few rounds; the inliers of one proposal are close to the fit).
+  constexpr int kMaxRounds = 5;
+  for (int round = 0; round < kMaxRounds; ++round) {
+    result.T_world_odom = fitAnchor(best, params);
+    std::vector<const AnchorSample*> inliers = agreeing(result.T_world_odom, samples, params);
+    const bool stable = inliers == best;
+    if (inliers.size() < needed) {
+      result.message = "no consensus among " + std::to_string(samples.size()) +
+                       " SCR samples: the fit to the best proposal's " +
+                       std::to_string(best.size()) + " agrees with " +
+                       std::to_string(inliers.size()) + ", need " + std::to_string(needed);
+      return result;
+    }
+    best = std::move(inliers);
+    if (stable) break;
   }
+  for (const AnchorSample* s : best) result.inlier_frames.push_back(s->frame);
   result.found = true;
   return result;
 }

@@ -264,15 +264,24 @@ void Hypothesis::flushUpdate(std::vector<FactorPtr> extra, const Values& values)
   pending_removals.clear();
 }
 
+namespace {
+
+/// A deferred selection (strategy.hpp) is decided after later frames: kept sorted.
+void insertSorted(std::vector<std::size_t>& frames, std::size_t frame) {
+  frames.insert(std::upper_bound(frames.begin(), frames.end(), frame), frame);
+}
+
+}  // namespace
+
 void Hypothesis::handle(const StrategyDecision& decision) {
   if (decision.accepted) {
     queuePrior(decision.frame, *decision.scr);
     // An anchor inlier has its prior already; the current hypothesis could not earn it.
-    if (!anchor_inliers.count(decision.frame)) accepted_frames.push_back(decision.frame);
+    if (!anchor_inliers.count(decision.frame)) insertSorted(accepted_frames, decision.frame);
     last_accepted_frame = std::max(last_accepted_frame, decision.frame);
   } else {
     ++rejections[decision.rejected_by];
-    if (decision.scr) rejected_frames.push_back(decision.frame);
+    if (decision.scr) insertSorted(rejected_frames, decision.frame);
   }
 }
 

@@ -406,6 +406,28 @@ TEST(FuseCommand, AQueryBudgetLimitsTheScrQueries) {
   }
 }
 
+// --strategy turning brings its own budget of 0.5 % of the frames: on the 2000-frame demo case
+// 7 queries (4 for the anchor), key frames waiting for the budget, and a fused trajectory
+// better than SLAM's; without the budget the same key frames cost 10 queries.
+TEST(FuseCommand, TheTurningStrategyKeepsToHalfAPercentOfTheFrames) {
+  const TempDir dir;
+  const FuseRun r = fuse(dir, kDemo + "slam.tum", kDemo + "scr.tum",
+                         {"--gt", kDemo + "gt.tum", "--strategy", "turning"});
+  ASSERT_EQ(r.run.exit_code, 0) << r.run.err;
+  const std::string metrics = io::testing::readText(r.out_dir + "/metrics.json");
+  const double queries = numberAfter(metrics, "scr_queries");
+  EXPECT_LE(queries, 0.005 * numberAfter(metrics, "frames")) << metrics;
+  EXPECT_GE(queries, 6.0) << metrics;
+  EXPECT_LT(metricOf(metrics, "fused", "ate_m"), metricOf(metrics, "slam", "ate_m")) << metrics;
+  const TempDir unlimited_dir;
+  const FuseRun unlimited =
+      fuse(unlimited_dir, kDemo + "slam.tum", kDemo + "scr.tum",
+           {"--gt", kDemo + "gt.tum", "--strategy", "turning", "--max-query-fraction", "0"});
+  ASSERT_EQ(unlimited.run.exit_code, 0) << unlimited.run.err;
+  EXPECT_GT(numberAfter(io::testing::readText(unlimited.out_dir + "/metrics.json"), "scr_queries"),
+            queries);
+}
+
 TEST(FuseCommand, AConfigurationThatIsADirectoryIsAnError) {
   const TempDir dir;
   std::filesystem::create_directories(dir.file("config.yaml"));

@@ -265,6 +265,42 @@ TEST(Strategy, RejectsASelectionBeyondTheQueryBudgetWithoutQuerying) {
   EXPECT_EQ(stream.queries(), 3u);
 }
 
+// With a budget of 1 query per 20 frames, selections on every 10th frame that wait up to 30
+// frames for it: frame 0 is decided at frame 19, frame 10 at 39, frame 20 expires at 51 (its
+// query would be affordable only at 59), frame 30 goes in at 59, and at the end 40 and 50
+// are rejected. Without waiting, frames 20 and 40 alone are affordable when selected.
+TEST(Strategy, ADeferredSelectionWaitsForTheQueryBudget) {
+  const auto run = [](std::size_t defer_frames) {
+    SyntheticStream stream(SyntheticStream::drive(60, 1.0, {}));
+    stream.setQueryFraction(0.05);
+    Strategy strategy(std::make_unique<IntervalSelector>(10), {}, 0, defer_frames);
+    std::vector<std::pair<std::size_t, std::size_t>> decided_at;  // frame, newest
+    std::vector<std::string> outcomes;
+    for (std::size_t n = 0; n < 60; ++n) {
+      stream.setNewest(n);
+      if (auto d = strategy.step(stream)) {
+        decided_at.emplace_back(d->frame, n);
+        outcomes.push_back(d->accepted ? "ok" : d->rejected_by);
+        EXPECT_LE(static_cast<double>(stream.queries()), 0.05 * static_cast<double>(n + 1));
+      }
+    }
+    for (const StrategyDecision& d : strategy.finish(stream)) {
+      decided_at.emplace_back(d.frame, 59);
+      outcomes.push_back(d.accepted ? "ok" : d.rejected_by);
+    }
+    return std::make_pair(decided_at, outcomes);
+  };
+  using Decided = std::vector<std::pair<std::size_t, std::size_t>>;
+  using Outcomes = std::vector<std::string>;
+  const auto [decided_at, outcomes] = run(30);
+  EXPECT_EQ(decided_at, (Decided{{0, 19}, {10, 39}, {20, 51}, {30, 59}, {40, 59}, {50, 59}}));
+  EXPECT_EQ(outcomes, (Outcomes{"ok", "ok", "query_budget", "ok", "query_budget", "query_budget"}));
+  const auto [dropped_at, dropped_outcomes] = run(0);
+  EXPECT_EQ(dropped_at, (Decided{{0, 0}, {10, 10}, {20, 20}, {30, 30}, {40, 40}, {50, 50}}));
+  EXPECT_EQ(dropped_outcomes,
+            (Outcomes{"query_budget", "query_budget", "ok", "query_budget", "ok", "query_budget"}));
+}
+
 // A window filter's SCR window is charged with its candidate: frame 0 needs frames 0 and 1 (the
 // window is clipped at the start), frame 10 needs 9, 10 and 11, which a budget of 4 cannot pay
 // for, so the window mean never judges frame 10 without its neighbours.

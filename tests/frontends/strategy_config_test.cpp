@@ -182,6 +182,56 @@ TEST(StrategyConfig, ReadsTheQueryBudgetAndTheTurningRefinementWindow) {
   EXPECT_THROW(params.validate(), InvalidArgument);
 }
 
+TEST(StrategyConfig, TurningHasItsOwnQueryBudgetAndAnchorDefaults) {
+  const FusionConfig turning = FusionConfig::defaultsFor(StrategyKind::kTurning);
+  EXPECT_EQ(turning.strategy, StrategyKind::kTurning);
+  EXPECT_DOUBLE_EQ(turning.fusion.max_query_fraction, 0.005);
+  EXPECT_EQ(turning.fusion.anchor.num_samples, 4);
+  EXPECT_EQ(turning.fusion.anchor.sample_spacing_frames, 50);
+  EXPECT_EQ(turning.fusion.anchor.min_inliers, 3);
+  EXPECT_EQ(turning.scr_defer_frames, 400);
+  for (StrategyKind other : {StrategyKind::kDense, StrategyKind::kInterval,
+                             StrategyKind::kUncertainty, StrategyKind::kNone}) {
+    const FusionConfig c = FusionConfig::defaultsFor(other);
+    EXPECT_EQ(c.strategy, other);
+    EXPECT_DOUBLE_EQ(c.fusion.max_query_fraction, 0.0);
+    EXPECT_EQ(c.fusion.anchor.num_samples, AnchorParams{}.num_samples);
+    EXPECT_EQ(c.scr_defer_frames, 0);
+  }
+  // A file naming turning starts from turning's defaults; its keys win over them.
+  const FusionConfig from_file = parseFusionConfig("strategy: turning\nanchor: {num_samples: 6}\n");
+  EXPECT_DOUBLE_EQ(from_file.fusion.max_query_fraction, 0.005);
+  EXPECT_EQ(from_file.fusion.anchor.num_samples, 6);
+  EXPECT_EQ(from_file.fusion.anchor.sample_spacing_frames, 50);
+  EXPECT_DOUBLE_EQ(
+      parseFusionConfig("strategy: turning\nmax_query_fraction: 0\n").fusion.max_query_fraction,
+      0.0);
+  // The strategy given by the caller (lcl fuse --strategy) replaces the file's, defaults too.
+  const FusionConfig overridden =
+      parseFusionConfig("strategy: dense\nscr_retry_frames: 3\n", "x.yaml", StrategyKind::kTurning);
+  EXPECT_EQ(overridden.strategy, StrategyKind::kTurning);
+  EXPECT_EQ(overridden.scr_retry_frames, 3);
+  EXPECT_DOUBLE_EQ(overridden.fusion.max_query_fraction, 0.005);
+  const FusionConfig to_dense =
+      parseFusionConfig("strategy: turning\n", "x.yaml", StrategyKind::kDense);
+  EXPECT_DOUBLE_EQ(to_dense.fusion.max_query_fraction, 0.0);
+  EXPECT_EQ(parseFusionConfig("", "x.yaml", StrategyKind::kTurning).fusion.anchor.min_inliers, 3);
+  EXPECT_EQ(parseFusionConfig("scr_defer_frames: 50\n").scr_defer_frames, 50);
+  EXPECT_NE(errorOf("scr_defer_frames: -1\n")
+                .find("test.yaml:1: key 'scr_defer_frames': scr_defer_frames must be >= 0, got -1"),
+            std::string::npos)
+      << errorOf("scr_defer_frames: -1\n");
+  // A bad strategy name in the file is an error even when the caller names one.
+  try {
+    parseFusionConfig("scr_retry_frames: 3\nstrategy: sparse\n", "x.yaml", StrategyKind::kTurning);
+    ADD_FAILURE() << "no error";
+  } catch (const ParseError& e) {
+    EXPECT_NE(std::string(e.what()).find("x.yaml:2: key 'strategy': unknown strategy 'sparse'"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(StrategyConfig, RejectsASectionOrAFileThatIsNotAMapping) {
   EXPECT_NE(
       errorOf("strategy: dense\ngate: 5\n").find("test.yaml:2: section 'gate' must be a mapping"),

@@ -48,6 +48,8 @@ class SyntheticStream final : public FrameAccess {
   /// From now on frames not queried yet are affordable only while at most `max_queries` frames
   /// would have been queried with them.
   void setQueryBudget(std::size_t max_queries) { max_queries_ = max_queries; }
+  /// The pipeline's budget instead: at most `fraction` of the frames up to the newest.
+  void setQueryFraction(double fraction) { query_fraction_ = fraction; }
   std::size_t queries() const {
     std::size_t n = 0;
     for (bool q : queried_) n += q;
@@ -63,7 +65,12 @@ class SyntheticStream final : public FrameAccess {
   bool scrAffordable(std::size_t first, std::size_t last) const override {
     std::size_t needed = 0;
     for (std::size_t k = first; k <= last; ++k) needed += queried_.at(check(k)) ? 0 : 1;
-    return needed == 0 || queries() + needed <= max_queries_;
+    if (needed == 0) return true;
+    if (query_fraction_ > 0.0) {
+      return static_cast<double>(queries() + needed) <=
+             query_fraction_ * static_cast<double>(newest_ + 1) + 1e-9;
+    }
+    return queries() + needed <= max_queries_;
   }
   SE3 estimate(std::size_t i) const override { return gt_.at(check(i)); }
   Matrix6 marginalCovariance(std::size_t i) const override {
@@ -84,6 +91,7 @@ class SyntheticStream final : public FrameAccess {
   std::vector<bool> queried_;
   std::size_t newest_;
   std::size_t max_queries_ = static_cast<std::size_t>(-1);
+  double query_fraction_ = 0.0;
   Matrix6 marginal_ = Matrix6::Identity() * 0.01;
   Matrix6 scr_covariance_ = Matrix6::Identity() * 0.01;
 };

@@ -7,8 +7,11 @@
 namespace lcl::frontends {
 
 Strategy::Strategy(std::unique_ptr<Selector> selector, std::vector<std::unique_ptr<Filter>> filters,
-                   std::size_t retry_frames)
-    : selector_(std::move(selector)), filters_(std::move(filters)), retry_frames_(retry_frames) {
+                   std::size_t retry_frames, std::size_t defer_frames)
+    : selector_(std::move(selector)),
+      filters_(std::move(filters)),
+      retry_frames_(retry_frames),
+      defer_frames_(defer_frames) {
   if (!selector_) throw InvalidArgument("Strategy: selector is null");
   delay_ = selector_->delay();
   for (std::size_t k = 0; k < filters_.size(); ++k) {
@@ -20,9 +23,11 @@ Strategy::Strategy(std::unique_ptr<Selector> selector, std::vector<std::unique_p
 
 std::optional<StrategyDecision> Strategy::step(FrameAccess& frames) {
   const std::size_t newest = frames.newest();
-  if (newest < delay_ || next_frame_ > newest - delay_) return std::nullopt;
+  std::optional<StrategyDecision> decision;
   // One frame arrives per call, so exactly one frame becomes decidable.
-  return decide(frames, next_frame_++);
+  if (newest >= delay_ && next_frame_ <= newest - delay_) decision = decide(frames, next_frame_++);
+  if (!decision) decision = decideDeferred(frames, false);
+  return decision;
 }
 
 std::vector<StrategyDecision> Strategy::finish(FrameAccess& frames) {
@@ -30,6 +35,7 @@ std::vector<StrategyDecision> Strategy::finish(FrameAccess& frames) {
   for (; next_frame_ <= frames.newest(); ++next_frame_) {
     if (auto decision = decide(frames, next_frame_)) decisions.push_back(std::move(*decision));
   }
+  while (auto decision = decideDeferred(frames, true)) decisions.push_back(std::move(*decision));
   return decisions;
 }
 
@@ -38,21 +44,51 @@ std::optional<StrategyDecision> Strategy::decide(FrameAccess& frames, std::size_
   const bool selected = selector_->select(frames, i);
   if (!selected && retries_left_ == 0) return std::nullopt;
   retries_left_ = selected ? retry_frames_ : retries_left_ - 1;
-  StrategyDecision decision;
-  decision.frame = i;
-  const std::size_t first = i - std::min(i, scr_half_window_);
-  const std::size_t last = std::min(frames.newest(), i + scr_half_window_);
-  if (!frames.scrAffordable(first, last)) {  // the selection is dropped, not passed on
-    retries_left_ = 0;
+  if (!affordable(frames, i)) {
+    retries_left_ = 0;  // the selection is dropped or deferred, not passed on
+    if (defer_frames_ > 0) {
+      deferred_.push_back(i);
+      return std::nullopt;
+    }
+    StrategyDecision decision;
+    decision.frame = i;
     decision.rejected_by = "query_budget";
     return decision;
   }
+  StrategyDecision decision = check(frames, i);
+  if (decision.rejected_by != "no_scr_pose") retries_left_ = 0;
+  return decision;
+}
+
+std::optional<StrategyDecision> Strategy::decideDeferred(FrameAccess& frames, bool final) {
+  if (deferred_.empty()) return std::nullopt;
+  const std::size_t i = deferred_.front();
+  if (affordable(frames, i)) {
+    deferred_.pop_front();
+    return check(frames, i);
+  }
+  if (!final && frames.newest() - i <= defer_frames_) return std::nullopt;
+  deferred_.pop_front();
+  StrategyDecision decision;
+  decision.frame = i;
+  decision.rejected_by = "query_budget";
+  return decision;
+}
+
+bool Strategy::affordable(FrameAccess& frames, std::size_t i) const {
+  const std::size_t first = i - std::min(i, scr_half_window_);
+  const std::size_t last = std::min(frames.newest(), i + scr_half_window_);
+  return frames.scrAffordable(first, last);
+}
+
+StrategyDecision Strategy::check(FrameAccess& frames, std::size_t i) {
+  StrategyDecision decision;
+  decision.frame = i;
   decision.scr = frames.scr(i);
   if (!decision.scr) {
     decision.rejected_by = "no_scr_pose";
     return decision;
   }
-  retries_left_ = 0;
   std::size_t passed = 0;
   for (; passed < filters_.size(); ++passed) {
     if (!filters_[passed]->check(frames, i, *decision.scr).accepted) {

@@ -193,6 +193,7 @@ void requireAtLeast(const char* name, int value, int least) {
 
 void FusionConfig::validate() const {
   requireAtLeast("scr_retry_frames", scr_retry_frames, 0);
+  requireAtLeast("scr_defer_frames", scr_defer_frames, 0);
   requireAtLeast("interval_frames", interval_frames, 1);
   turning.validate();
   requireAtLeast("refine_window_len", turning_refine_window_len, 1);
@@ -204,19 +205,37 @@ void FusionConfig::validate() const {
   fusion.validate();
 }
 
+FusionConfig FusionConfig::defaultsFor(StrategyKind kind) {
+  FusionConfig c;
+  c.strategy = kind;
+  if (kind == StrategyKind::kTurning) {
+    c.fusion.max_query_fraction = 0.005;
+    c.scr_defer_frames = 400;
+    c.fusion.anchor.num_samples = 4;
+    c.fusion.anchor.sample_spacing_frames = 50;
+    c.fusion.anchor.min_inliers = 3;
+  }
+  return c;
+}
+
 namespace {
 
-/// Every section of a configuration whose root is a mapping.
-FusionConfig readSections(const std::string& source, const YAML::Node& root) {
-  FusionConfig c;
+/// Every section of a configuration whose root is a mapping, over the defaults of `strategy`
+/// or else of the file's strategy.
+FusionConfig readSections(const std::string& source, const YAML::Node& root,
+                          std::optional<StrategyKind> strategy) {
   SectionReader top(source, root, "");
-  std::string strategy = toString(c.strategy);
-  top.read("strategy", strategy);
+  std::string strategy_name = toString(StrategyKind::kDense);
+  top.read("strategy", strategy_name);
+  StrategyKind file_strategy = StrategyKind::kDense;
+  top.validate([&] { file_strategy = parseStrategyKind(strategy_name); });
+  FusionConfig c = FusionConfig::defaultsFor(strategy.value_or(file_strategy));
   top.read("scr_retry_frames", c.scr_retry_frames);
+  top.read("scr_defer_frames", c.scr_defer_frames);
   top.read("max_query_fraction", c.fusion.max_query_fraction);
   top.validate([&] {
-    c.strategy = parseStrategyKind(strategy);
     requireAtLeast("scr_retry_frames", c.scr_retry_frames, 0);
+    requireAtLeast("scr_defer_frames", c.scr_defer_frames, 0);
     c.fusion.validateQueryBudget();
   });
   top.rejectUnknownKeys({"odometry", "scr_prior", "anchor", "interval", "turning", "uncertainty",
@@ -347,24 +366,26 @@ FusionConfig readSections(const std::string& source, const YAML::Node& root) {
 
 }  // namespace
 
-FusionConfig parseFusionConfig(const std::string& yaml_text, const std::string& source) {
+FusionConfig parseFusionConfig(const std::string& yaml_text, const std::string& source,
+                               std::optional<StrategyKind> strategy) {
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
   } catch (const YAML::ParserException& e) {
     throw ParseError(source, static_cast<std::size_t>(e.mark.line + 1), e.msg);
   }
-  if (!root || root.IsNull()) return FusionConfig{};
+  if (!root || root.IsNull())
+    return FusionConfig::defaultsFor(strategy.value_or(StrategyKind::kDense));
   if (!root.IsMap()) throw ParseError(source, 1, "the configuration must be a YAML mapping");
   try {
-    return readSections(source, root);
+    return readSections(source, root, strategy);
   } catch (const YAML::Exception& e) {  // what the section readers do not name themselves
     throw ParseError(source, e.mark.is_null() ? 0 : static_cast<std::size_t>(e.mark.line + 1),
                      e.msg);
   }
 }
 
-FusionConfig loadFusionConfig(const std::string& path) {
+FusionConfig loadFusionConfig(const std::string& path, std::optional<StrategyKind> strategy) {
   std::error_code error;
   if (std::filesystem::is_directory(path, error)) {
     throw Error("cannot read configuration file '" + path + "': it is a directory");
@@ -375,7 +396,7 @@ FusionConfig loadFusionConfig(const std::string& path) {
   }
   std::ostringstream text;
   text << in.rdbuf();
-  return parseFusionConfig(text.str(), path);
+  return parseFusionConfig(text.str(), path, strategy);
 }
 
 Strategy makeStrategy(const FusionConfig& config) {
@@ -414,7 +435,8 @@ Strategy makeStrategy(const FusionConfig& config) {
     filters.push_back(std::make_unique<MahalanobisGate>(config.gate));
   }
   return Strategy(std::move(selector), std::move(filters),
-                  static_cast<std::size_t>(config.scr_retry_frames));
+                  static_cast<std::size_t>(config.scr_retry_frames),
+                  static_cast<std::size_t>(config.scr_defer_frames));
 }
 
 FusionPipeline makeFusionPipeline(const FusionConfig& config, ScrSource scr_source,

@@ -6,8 +6,13 @@
 /// clipped there. A selected frame without an SCR pose (the localizer gave none, or the SCR
 /// file has no pose at that time: SCR often runs at a lower rate than the LiDAR) passes its
 /// selection on to the following frames, up to `retry_frames` of them, until one has a pose.
+/// A selection beyond the SCR query budget (FrameAccess::scrAffordable) is dropped, or, with
+/// `defer_frames` > 0, waits until the frames have paid for it, at most that many frames; it
+/// is then decided on a step that decides nothing else (the SCR query is made on the past
+/// frame, whose scan the caller keeps, and its prior goes on a past pose).
 
 #include <algorithm>
+#include <deque>
 #include <memory>
 #include <optional>
 #include <string>
@@ -26,8 +31,8 @@ struct StrategyDecision {
   /// The SCR pose checked (absent if the localizer gave none for the frame).
   std::optional<ScrMeasurement> scr;
   /// Name of the first filter that rejected it, "no_scr_pose", "query_budget" (the SCR poses
-  /// of the frame and of its filters' windows were not affordable, FrameAccess::scrAffordable),
-  /// or empty if accepted.
+  /// of the frame and of its filters' windows were not affordable, FrameAccess::scrAffordable,
+  /// and, if deferred, did not become so in time), or empty if accepted.
   std::string rejected_by;
 };
 
@@ -35,17 +40,19 @@ class Strategy {
  public:
   /// Throws InvalidArgument if `selector` or a filter is null.
   Strategy(std::unique_ptr<Selector> selector, std::vector<std::unique_ptr<Filter>> filters,
-           std::size_t retry_frames = 0);
+           std::size_t retry_frames = 0, std::size_t defer_frames = 0);
 
   /// Frames between the newest one and the one decided.
   std::size_t delay() const { return delay_; }
   /// Call after each new frame: decides frame `newest - delay()` (if not decided yet and it
-  /// exists). Returns the decision if that frame was selected, nullopt otherwise.
+  /// exists). Returns the decision if that frame was selected, else that of the oldest
+  /// deferred selection once affordable or expired, nullopt otherwise.
   std::optional<StrategyDecision> step(FrameAccess& frames);
   /// Frames before `frame` are not decided (none is selected): a strategy that joins a stream
   /// late (a challenger, fusion_pipeline.hpp).
   void startAt(std::size_t frame) { next_frame_ = std::max(next_frame_, frame); }
-  /// Call at the end of the stream: decides every frame not decided yet.
+  /// Call at the end of the stream: decides every frame not decided yet, and the deferred
+  /// selections (affordable then, or rejected).
   std::vector<StrategyDecision> finish(FrameAccess& frames);
 
   const Selector& selector() const { return *selector_; }
@@ -54,10 +61,19 @@ class Strategy {
 
  private:
   std::optional<StrategyDecision> decide(FrameAccess& frames, std::size_t i);
+  /// The SCR pose of selected frame i through the filters (its query affordable).
+  StrategyDecision check(FrameAccess& frames, std::size_t i);
+  /// The oldest deferred selection, if affordable now or older than defer_frames_ (or at the
+  /// end of the stream, `final`).
+  std::optional<StrategyDecision> decideDeferred(FrameAccess& frames, bool final);
+  bool affordable(FrameAccess& frames, std::size_t i) const;
 
   std::unique_ptr<Selector> selector_;
   std::vector<std::unique_ptr<Filter>> filters_;
   std::size_t retry_frames_ = 0;
+  std::size_t defer_frames_ = 0;
+  /// Selected frames waiting for the query budget, oldest first.
+  std::deque<std::size_t> deferred_;
   std::size_t delay_ = 0;
   std::size_t next_frame_ = 0;
   /// Frames still to try after a selected frame without an SCR pose.

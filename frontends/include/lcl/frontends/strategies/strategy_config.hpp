@@ -14,6 +14,7 @@
 ///   none        no SCR prior at all (SLAM only, in the world frame of the anchor)
 /// each followed by the MahalanobisGate when `gate.enabled` (the default).
 
+#include <optional>
 #include <string>
 
 #include "lcl/frontends/fusion_pipeline.hpp"
@@ -33,6 +34,9 @@ struct FusionConfig {
   /// A selected frame without an SCR pose passes its selection on to the next frames, up to
   /// this many (strategy.hpp); 0 drops it. 10 frames are 1 s at 10 Hz.
   int scr_retry_frames = 10;
+  /// A selection beyond the query budget (`fusion.max_query_fraction`) waits up to this many
+  /// frames until the frames have paid for it (strategy.hpp); 0 drops it.
+  int scr_defer_frames = 0;
   /// N of the interval selector (frames).
   int interval_frames = 100;
   TurningSelectorParams turning;
@@ -56,17 +60,27 @@ struct FusionConfig {
 
   /// Throws InvalidArgument naming the first bad parameter and its value.
   void validate() const;
+
+  /// The defaults with `strategy = kind`. Turning, whose point is to query SCR rarely, has
+  /// its own: a query budget of 0.5 % of the frames (`fusion.max_query_fraction = 0.005`)
+  /// whose key frames wait up to 400 frames for it (`scr_defer_frames`), and an anchor of 4
+  /// samples 50 frames apart of which 3 must agree, instead of 8 samples 15 apart
+  /// (docs/strategies.md, "Turning").
+  static FusionConfig defaultsFor(StrategyKind kind);
 };
 
-/// Reads a YAML file over the defaults of FusionConfig; keys absent keep their default.
-/// Throws ParseError `file:line: ...` for malformed YAML, an unknown section or key, a value
-/// of the wrong type or out of range (the message names the key and the value), lcl::Error if
-/// the file cannot be read.
-FusionConfig loadFusionConfig(const std::string& path);
+/// Reads a YAML file over `FusionConfig::defaultsFor(s)`, s being `strategy` when given (it
+/// then replaces the file's `strategy` key) or else the file's `strategy` (dense if absent);
+/// keys absent keep their default. Throws ParseError `file:line: ...` for malformed YAML, an
+/// unknown section or key, a value of the wrong type or out of range (the message names the
+/// key and the value), lcl::Error if the file cannot be read.
+FusionConfig loadFusionConfig(const std::string& path,
+                              std::optional<StrategyKind> strategy = std::nullopt);
 
 /// The same from YAML text; `source_name` stands for the file name in messages.
 FusionConfig parseFusionConfig(const std::string& yaml_text,
-                               const std::string& source_name = "<config>");
+                               const std::string& source_name = "<config>",
+                               std::optional<StrategyKind> strategy = std::nullopt);
 
 /// The selector and filters that `config.strategy` names (see the file comment).
 Strategy makeStrategy(const FusionConfig& config);
