@@ -1,11 +1,12 @@
 # lcl fuse: default configuration (every key shown with its default; docs/strategies.md).
 # Units: metres, radians, frames. `lcl fuse --strategy/--interval/--anchor/--no-gate` override.
-# Keys marked "turning:" default differently for the turning strategy; a key written in a file
-# is used as written, so leave those out to keep the strategy's own defaults.
+# The keys commented out default differently for the turning strategy (FusionConfig::
+# defaultsFor; "dense / turning" below): a key written in a file is used as written, so they are
+# left out here to keep each strategy's own defaults.
 strategy: dense            # dense | interval | turning | uncertainty | none
 scr_retry_frames: 10       # a selected frame without an SCR pose passes to the next ones (0: dropped)
-max_query_fraction: 0      # beyond the paper: SCR asked on at most this fraction of the frames so far, the anchor's samples first (0: no budget; turning: 0.005)
-scr_defer_frames: 0        # a selection beyond the budget waits this many frames for it (0: dropped; turning: 400)
+# max_query_fraction: 0    # beyond the paper: SCR asked on at most this fraction of the frames so far, the anchor's samples first (0: no budget; dense 0 / turning 0.005)
+# scr_defer_frames: 0      # a selection beyond the budget waits this many frames for it (0: dropped; dense 0 / turning 400)
 
 odometry:                  # BetweenFactor noise per frame, [omega; v] tangent (SiMpLE's)
   rotation_sigma_rad: 0.0015
@@ -30,11 +31,11 @@ scr_prior:                 # scaled-base covariance s * Σ0 (docs/math/scr_covar
 
 anchor:                    # world frame without ground truth (docs/fusion.md)
   mode: estimate           # estimate | gt-first
-  num_samples: 8           # turning: 4
-  sample_spacing_frames: 15  # turning: 50
+  # num_samples: 8         # dense 8 / turning 4
+  # sample_spacing_frames: 15   # dense 15 / turning 50
   translation_tol_m: 3.0
   rotation_tol_rad: 0.15
-  min_inliers: 4           # turning: 3
+  # min_inliers: 4         # dense 4 / turning 3
   first_pose_sigma_rad: 0.001   # gt-first only
   first_pose_sigma_m: 0.001
 

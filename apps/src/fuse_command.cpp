@@ -318,7 +318,8 @@ void runFuse(const FuseOptions& o) {
   }
   for (const auto& [filter, count] : s.rejections) {
     if (filter == "query_budget") {
-      query_notes += "; " + std::to_string(count) + " selections beyond the query budget";
+      query_notes += "; " + std::to_string(count) + (count == 1 ? " selection" : " selections") +
+                     " beyond the query budget";
     }
   }
   if (!s.recoveries.empty()) {

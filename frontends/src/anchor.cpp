@@ -33,7 +33,9 @@ SE3 averageAnchor(const std::vector<const AnchorSample*>& inliers) {
 
 /// Gauss-Newton from the average on the positions and rotations of the inliers, each
 /// residual scaled by its tolerance. Samples spread along the drive fix the rotation through
-/// their positions (1 m over 100 m is 0.01 rad) far better than SCR rotations do.
+/// their positions (1 m over 100 m is 0.01 rad) far better than SCR rotations do. Both
+/// residuals live in the world frame, so this local fit perturbs T_world_odom on the left
+/// (world side), unlike the factors' right perturbation; nothing outside sees its tangent.
 SE3 fitAnchor(const std::vector<const AnchorSample*>& inliers, const AnchorParams& params) {
   SE3 T_world_odom = averageAnchor(inliers);
   const double w_t = 1.0 / (params.translation_tol_m * params.translation_tol_m);
@@ -104,10 +106,14 @@ AnchorResult estimateAnchor(const std::vector<AnchorSample>& samples, const Anch
   params.validate();
   AnchorResult result;
   std::vector<const AnchorSample*> best;
+  SE3 T_best;
   for (const AnchorSample& proposal : samples) {
-    std::vector<const AnchorSample*> inliers =
-        agreeing(proposal.T_world_body * proposal.T_odom_body.inverse(), samples, params);
-    if (inliers.size() > best.size()) best = std::move(inliers);
+    const SE3 T_world_odom = proposal.T_world_body * proposal.T_odom_body.inverse();
+    std::vector<const AnchorSample*> inliers = agreeing(T_world_odom, samples, params);
+    if (inliers.size() > best.size()) {
+      best = std::move(inliers);
+      T_best = T_world_odom;
+    }
   }
   const std::size_t needed = std::max<std::size_t>(params.min_inliers, samples.size() / 2 + 1);
   if (best.size() < needed) {
@@ -117,22 +123,19 @@ AnchorResult estimateAnchor(const std::vector<AnchorSample>& samples, const Anch
     return result;
   }
   // The fit may move a borderline sample in or out: fit again to those that agree with it,
-  // until the set stays (a few rounds; the inliers of one proposal are close to the fit).
+  // until the set stays. A fit that too few samples agree with is not taken; the frame and
+  // inliers before it (at first the winning proposal's) agree with each other and stand.
   constexpr int kMaxRounds = 5;
   for (int round = 0; round < kMaxRounds; ++round) {
-    result.T_world_odom = fitAnchor(best, params);
-    std::vector<const AnchorSample*> inliers = agreeing(result.T_world_odom, samples, params);
+    const SE3 T_fit = fitAnchor(best, params);
+    std::vector<const AnchorSample*> inliers = agreeing(T_fit, samples, params);
+    if (inliers.size() < needed) break;
     const bool stable = inliers == best;
-    if (inliers.size() < needed) {
-      result.message = "no consensus among " + std::to_string(samples.size()) +
-                       " SCR samples: the fit to the best proposal's " +
-                       std::to_string(best.size()) + " agrees with " +
-                       std::to_string(inliers.size()) + ", need " + std::to_string(needed);
-      return result;
-    }
     best = std::move(inliers);
+    T_best = T_fit;
     if (stable) break;
   }
+  result.T_world_odom = T_best;
   for (const AnchorSample* s : best) result.inlier_frames.push_back(s->frame);
   result.found = true;
   return result;

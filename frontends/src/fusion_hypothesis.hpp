@@ -103,12 +103,12 @@ struct Hypothesis final : FrameAccess {
   Matrix6 scrCovariance(const ScrMeasurement& m) const override;
 
   // --- what a challenge looks at -----------------------------------------------------------
-  /// Frames of the SCR poses the strategy accepted, in decision order (anchor inliers not
-  /// included).
+  /// Frames of the SCR poses the strategy accepted, sorted (anchor inliers not included).
   std::vector<std::size_t> accepted_frames;
   /// Frame of the newest accepted decision, or of the anchor when none.
   std::size_t last_accepted_frame = 0;
-  /// Frames of the decisions that rejected an SCR pose, in decision order.
+  /// Frames of the decisions that rejected an SCR pose, sorted (a deferred selection is
+  /// decided after later frames).
   std::vector<std::size_t> rejected_frames;
 
   FusionParams params;

@@ -20,7 +20,7 @@ double msSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-/// Entries after `frame` of a list of decided frames in decision order.
+/// Entries after `frame` of a sorted list of decided frames.
 std::size_t countAfter(const std::vector<std::size_t>& frames, std::size_t frame) {
   return static_cast<std::size_t>(frames.end() -
                                   std::upper_bound(frames.begin(), frames.end(), frame));

@@ -88,8 +88,9 @@ TEST(TurningSelector, SkipsFramesAfterAKeyFrame) {
   EXPECT_EQ(keys(10), (std::vector<std::size_t>{98, 109, 120, 158, 169, 180}));
 }
 
-// `--strategy turning` (the default configuration): one SCR pose per key frame, the paper's
-// count, where the window-mean refinement of `interval` looks at three.
+// `--strategy turning` (its default configuration, without a query budget here): one SCR pose
+// per key frame, the paper's count, where the window-mean refinement of `interval` looks at
+// three.
 TEST(TurningSelector, TheTurningStrategyQueriesOnlyItsKeyFrames) {
   std::vector<double> yaw_rate = oneTurn(600, 100);
   for (std::size_t j = 400; j < 420; ++j) yaw_rate[j] = -M_PI / 40;
@@ -103,8 +104,7 @@ TEST(TurningSelector, TheTurningStrategyQueriesOnlyItsKeyFrames) {
     EXPECT_EQ(accepted, (std::vector<std::size_t>{98, 398}));
     return stream.queries();
   };
-  FusionConfig turning;
-  turning.strategy = StrategyKind::kTurning;
+  FusionConfig turning = FusionConfig::defaultsFor(StrategyKind::kTurning);
   EXPECT_EQ(queries(turning), 2u);
   turning.turning_refine_window_len = 3;
   EXPECT_EQ(queries(turning), 6u);
@@ -249,7 +249,7 @@ TEST(Strategy, RejectsASelectionBeyondTheQueryBudgetWithoutQuerying) {
   SyntheticStream stream(SyntheticStream::drive(50, 1.0, {}));
   stream.dropScr(10);  // frame 10's selection passes to 11
   stream.setQueryBudget(3);
-  Strategy strategy(std::make_unique<IntervalSelector>(10), {}, 5);
+  Strategy strategy(std::make_unique<IntervalSelector>(10), {}, ScrRetryParams{5, 0});
   const std::vector<StrategyDecision> decisions = stepThrough(strategy, stream, 50);
   ASSERT_EQ(decisions.size(), 6u);
   EXPECT_TRUE(decisions[0].accepted);
@@ -265,40 +265,81 @@ TEST(Strategy, RejectsASelectionBeyondTheQueryBudgetWithoutQuerying) {
   EXPECT_EQ(stream.queries(), 3u);
 }
 
+/// Every decision of an interval-10 strategy under a budget of `fraction` of the frames: the
+/// frame decided, the newest frame then, and the outcome ("ok" or what rejected it).
+struct Decided {
+  std::size_t frame;
+  std::size_t at;
+  std::string outcome;
+  bool operator==(const Decided& o) const {
+    return frame == o.frame && at == o.at && outcome == o.outcome;
+  }
+};
+std::ostream& operator<<(std::ostream& out, const Decided& d) {
+  return out << "{" << d.frame << " at " << d.at << ": " << d.outcome << "}";
+}
+std::vector<Decided> decideUnderBudget(double fraction, std::size_t frames, ScrRetryParams retry,
+                                       const std::vector<std::size_t>& without_scr = {}) {
+  SyntheticStream stream(SyntheticStream::drive(frames, 1.0, {}));
+  for (std::size_t i : without_scr) stream.dropScr(i);
+  stream.setQueryFraction(fraction);
+  Strategy strategy(std::make_unique<IntervalSelector>(10), {}, retry);
+  std::vector<Decided> decided;
+  const auto record = [&](const StrategyDecision& d, std::size_t at) {
+    decided.push_back({d.frame, at, d.accepted ? "ok" : d.rejected_by});
+  };
+  for (std::size_t n = 0; n < frames; ++n) {
+    stream.setNewest(n);
+    if (auto d = strategy.step(stream)) record(*d, n);
+    EXPECT_LE(static_cast<double>(stream.queries()), fraction * static_cast<double>(n + 1) + 1e-9);
+  }
+  for (const StrategyDecision& d : strategy.finish(stream)) record(d, frames - 1);
+  return decided;
+}
+
 // With a budget of 1 query per 20 frames, selections on every 10th frame that wait up to 30
 // frames for it: frame 0 is decided at frame 19, frame 10 at 39, frame 20 expires at 51 (its
 // query would be affordable only at 59), frame 30 goes in at 59, and at the end 40 and 50
 // are rejected. Without waiting, frames 20 and 40 alone are affordable when selected.
 TEST(Strategy, ADeferredSelectionWaitsForTheQueryBudget) {
-  const auto run = [](std::size_t defer_frames) {
-    SyntheticStream stream(SyntheticStream::drive(60, 1.0, {}));
-    stream.setQueryFraction(0.05);
-    Strategy strategy(std::make_unique<IntervalSelector>(10), {}, 0, defer_frames);
-    std::vector<std::pair<std::size_t, std::size_t>> decided_at;  // frame, newest
-    std::vector<std::string> outcomes;
-    for (std::size_t n = 0; n < 60; ++n) {
-      stream.setNewest(n);
-      if (auto d = strategy.step(stream)) {
-        decided_at.emplace_back(d->frame, n);
-        outcomes.push_back(d->accepted ? "ok" : d->rejected_by);
-        EXPECT_LE(static_cast<double>(stream.queries()), 0.05 * static_cast<double>(n + 1));
-      }
-    }
-    for (const StrategyDecision& d : strategy.finish(stream)) {
-      decided_at.emplace_back(d.frame, 59);
-      outcomes.push_back(d.accepted ? "ok" : d.rejected_by);
-    }
-    return std::make_pair(decided_at, outcomes);
-  };
-  using Decided = std::vector<std::pair<std::size_t, std::size_t>>;
-  using Outcomes = std::vector<std::string>;
-  const auto [decided_at, outcomes] = run(30);
-  EXPECT_EQ(decided_at, (Decided{{0, 19}, {10, 39}, {20, 51}, {30, 59}, {40, 59}, {50, 59}}));
-  EXPECT_EQ(outcomes, (Outcomes{"ok", "ok", "query_budget", "ok", "query_budget", "query_budget"}));
-  const auto [dropped_at, dropped_outcomes] = run(0);
-  EXPECT_EQ(dropped_at, (Decided{{0, 0}, {10, 10}, {20, 20}, {30, 30}, {40, 40}, {50, 50}}));
-  EXPECT_EQ(dropped_outcomes,
-            (Outcomes{"query_budget", "query_budget", "ok", "query_budget", "ok", "query_budget"}));
+  EXPECT_EQ(decideUnderBudget(0.05, 60, ScrRetryParams{0, 30}),
+            (std::vector<Decided>{{0, 19, "ok"},
+                                  {10, 39, "ok"},
+                                  {20, 51, "query_budget"},
+                                  {30, 59, "ok"},
+                                  {40, 59, "query_budget"},
+                                  {50, 59, "query_budget"}}));
+  EXPECT_EQ(decideUnderBudget(0.05, 60, ScrRetryParams{0, 0}),
+            (std::vector<Decided>{{0, 0, "query_budget"},
+                                  {10, 10, "query_budget"},
+                                  {20, 20, "ok"},
+                                  {30, 30, "query_budget"},
+                                  {40, 40, "ok"},
+                                  {50, 50, "query_budget"}}));
+}
+
+// Waiting selections keep their order: at frame 10 (a budget of 1 per 11 frames) the query
+// goes to frame 0, waiting since then, and the new selection of frame 10 queues behind it
+// (frame 30, still waiting at the end, is rejected).
+TEST(Strategy, ANewSelectionQueuesBehindTheWaitingOnes) {
+  EXPECT_EQ(decideUnderBudget(1.0 / 11.0, 40, ScrRetryParams{0, 30}),
+            (std::vector<Decided>{
+                {0, 10, "ok"}, {10, 21, "ok"}, {20, 32, "ok"}, {30, 39, "query_budget"}}));
+}
+
+// A waiting selection whose frame has no SCR pose passes on to the next frame, first in line,
+// as a selection decided at once does (retry_frames).
+TEST(Strategy, AWaitingSelectionWithoutAnScrPosePassesToTheNextFrame) {
+  EXPECT_EQ(decideUnderBudget(0.1, 80, ScrRetryParams{2, 30}, {0}),
+            (std::vector<Decided>{{0, 9, "no_scr_pose"},
+                                  {1, 19, "ok"},
+                                  {10, 29, "ok"},
+                                  {20, 39, "ok"},
+                                  {30, 49, "ok"},
+                                  {40, 59, "ok"},
+                                  {50, 69, "ok"},
+                                  {60, 79, "ok"},
+                                  {70, 79, "query_budget"}}));
 }
 
 // A window filter's SCR window is charged with its candidate: frame 0 needs frames 0 and 1 (the
@@ -326,7 +367,7 @@ TEST(Strategy, PassesASelectionWithoutAnScrPoseOnToTheNextFrames) {
     for (std::size_t i = 0; i < 60; ++i) {
       if (i % scr_every != 1) stream.dropScr(i);
     }
-    Strategy strategy(std::make_unique<IntervalSelector>(20), {}, retry_frames);
+    Strategy strategy(std::make_unique<IntervalSelector>(20), {}, ScrRetryParams{retry_frames, 0});
     std::vector<StrategyDecision> decisions = stepThrough(strategy, stream, 60);
     return std::make_pair(decisions, stream.queries());
   };

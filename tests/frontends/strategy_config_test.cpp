@@ -116,16 +116,17 @@ TEST(StrategyConfig, ARangeErrorNamesTheLineOfItsKey) {
   EXPECT_NE(sigma.find("test.yaml:3:"), std::string::npos) << sigma;
 }
 
-// Every numeric key of the shipped fusion.yaml, set to each of a few bad values in place: an
-// error must name that key (section.key, as the file spells it) at its own line, never the
-// section's or another key's.
+// Every numeric key of the shipped fusion.yaml (those commented out too: their defaults
+// depend on the strategy), set to each of a few bad values in place: an error must name that
+// key (section.key, as the file spells it) at its own line, never the section's or another
+// key's.
 TEST(StrategyConfig, EveryRangeErrorOfTheShippedFileNamesItsKeyAndLine) {
   std::ifstream file(std::string(LCL_BUNDLED_DATA_DIR) + "/../config/fusion.yaml");
   ASSERT_TRUE(file.good());
   std::vector<std::string> lines;
   for (std::string line; std::getline(file, line);) lines.push_back(line);
   const std::regex section_line(R"(^(\w+):.*)");
-  const std::regex key_line(R"(^  (\w+):\s*(-?[0-9][0-9.e-]*)\b.*)");
+  const std::regex key_line(R"(^  (?:# )?(\w+):\s*(-?[0-9][0-9.e-]*)\b.*)");
   std::string section;
   int rejected = 0;
   for (std::size_t i = 0; i < lines.size(); ++i) {

@@ -7,11 +7,8 @@
 namespace lcl::frontends {
 
 Strategy::Strategy(std::unique_ptr<Selector> selector, std::vector<std::unique_ptr<Filter>> filters,
-                   std::size_t retry_frames, std::size_t defer_frames)
-    : selector_(std::move(selector)),
-      filters_(std::move(filters)),
-      retry_frames_(retry_frames),
-      defer_frames_(defer_frames) {
+                   ScrRetryParams retry)
+    : selector_(std::move(selector)), filters_(std::move(filters)), retry_(retry) {
   if (!selector_) throw InvalidArgument("Strategy: selector is null");
   delay_ = selector_->delay();
   for (std::size_t k = 0; k < filters_.size(); ++k) {
@@ -43,13 +40,15 @@ std::optional<StrategyDecision> Strategy::decide(FrameAccess& frames, std::size_
   // The selector sees every frame (it may count frames since its last choice).
   const bool selected = selector_->select(frames, i);
   if (!selected && retries_left_ == 0) return std::nullopt;
-  retries_left_ = selected ? retry_frames_ : retries_left_ - 1;
-  if (!affordable(frames, i)) {
-    retries_left_ = 0;  // the selection is dropped or deferred, not passed on
-    if (defer_frames_ > 0) {
-      deferred_.push_back(i);
-      return std::nullopt;
-    }
+  retries_left_ = selected ? retry_.retry_frames : retries_left_ - 1;
+  // Behind the selections already waiting, or waiting itself if beyond the budget.
+  if (retry_.defer_frames > 0 && (!deferred_.empty() || !affordable(frames, i))) {
+    deferred_.push_back({i, retries_left_});
+    retries_left_ = 0;
+    return std::nullopt;
+  }
+  if (!affordable(frames, i)) {  // the selection is dropped, not passed on
+    retries_left_ = 0;
     StrategyDecision decision;
     decision.frame = i;
     decision.rejected_by = "query_budget";
@@ -62,16 +61,23 @@ std::optional<StrategyDecision> Strategy::decide(FrameAccess& frames, std::size_
 
 std::optional<StrategyDecision> Strategy::decideDeferred(FrameAccess& frames, bool final) {
   if (deferred_.empty()) return std::nullopt;
-  const std::size_t i = deferred_.front();
-  if (affordable(frames, i)) {
-    deferred_.pop_front();
-    return check(frames, i);
+  Deferred& waiting = deferred_.front();
+  if (affordable(frames, waiting.frame)) {
+    StrategyDecision decision = check(frames, waiting.frame);  // may throw: stays in line
+    if (decision.rejected_by == "no_scr_pose" && waiting.retries_left > 0 &&
+        waiting.frame < frames.newest()) {
+      ++waiting.frame;  // passed on to the next frame, still first in line
+      --waiting.retries_left;
+    } else {
+      deferred_.pop_front();
+    }
+    return decision;
   }
-  if (!final && frames.newest() - i <= defer_frames_) return std::nullopt;
-  deferred_.pop_front();
+  if (!final && frames.newest() - waiting.frame <= retry_.defer_frames) return std::nullopt;
   StrategyDecision decision;
-  decision.frame = i;
+  decision.frame = waiting.frame;
   decision.rejected_by = "query_budget";
+  deferred_.pop_front();
   return decision;
 }
 

@@ -435,8 +435,8 @@ Strategy makeStrategy(const FusionConfig& config) {
     filters.push_back(std::make_unique<MahalanobisGate>(config.gate));
   }
   return Strategy(std::move(selector), std::move(filters),
-                  static_cast<std::size_t>(config.scr_retry_frames),
-                  static_cast<std::size_t>(config.scr_defer_frames));
+                  ScrRetryParams{static_cast<std::size_t>(config.scr_retry_frames),
+                                 static_cast<std::size_t>(config.scr_defer_frames)});
 }
 
 FusionPipeline makeFusionPipeline(const FusionConfig& config, ScrSource scr_source,

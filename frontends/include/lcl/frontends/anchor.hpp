@@ -7,8 +7,10 @@
 /// `T_world_odom_k = T_world_body_k * T_odom_body_k^-1`. Proposal k explains sample j when
 /// `T_world_odom_k * T_odom_body_j` is within the tolerances of `T_world_body_j` (distance of
 /// the positions, angle of the rotations). The proposal explaining the most samples wins (an
-/// exhaustive RANSAC: every sample is tried as the minimal set); its inliers are then averaged
-/// (chordal mean of the rotations, then the mean of `t_world_j - R t_odom_j`). Wrong SCR poses
+/// exhaustive RANSAC: every sample is tried as the minimal set); its inliers are then fitted
+/// by least squares on their positions and rotations (each residual over its tolerance), the
+/// samples agreeing with the fit become the inliers and the fit is repeated until they stay;
+/// a fit that fewer than the needed samples agree with is not taken. Wrong SCR poses
 /// at the start, even a burst of mutually consistent ones, are outvoted when the samples are
 /// spread over more frames than a burst lasts (docs/fusion.md).
 

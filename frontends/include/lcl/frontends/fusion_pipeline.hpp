@@ -147,7 +147,8 @@ struct FusionParams {
   /// `FusionSummary::scr_queries + 1 <= max_query_fraction * frames received`, whoever asks
   /// (a strategy, a challenger's too). A selection is made only if its filters' windows are
   /// affordable with it (Filter::scrHalfWindow); one beyond the budget is rejected
-  /// ("query_budget") and not passed on to the next frames. The anchor's requests
+  /// ("query_budget") and not passed on to the next frames, or waits for it (the strategy's
+  /// ScrRetryParams::defer_frames, config `scr_defer_frames`). The anchor's requests
   /// (AnchorMode::kEstimate; its samples and the frames it tried without an SCR pose, a
   /// challenger's too) are made regardless and count: the others then wait until the frames
   /// have paid for them, so `scr_queries` exceeds `max_query_fraction * frames` only by anchor
@@ -163,7 +164,10 @@ struct FusionParams {
   void validateQueryBudget() const;
 };
 
-/// Returns the SCR pose of a frame (called at most once per frame); nullopt if none.
+/// Returns the SCR pose of a frame (called at most once per frame); nullopt if none. Frames
+/// are asked up to the strategy's delay() behind the newest one, and with deferred
+/// selections (ScrRetryParams::defer_frames) up to that many frames more: a live caller keeps
+/// their scans that long.
 using ScrSource = std::function<std::optional<ScrMeasurement>(std::size_t frame)>;
 using Logger = std::function<void(const std::string&)>;
 /// Makes the strategy in its initial state: a challenger (RecoveryParams) needs its own.

@@ -7,9 +7,11 @@
 /// file has no pose at that time: SCR often runs at a lower rate than the LiDAR) passes its
 /// selection on to the following frames, up to `retry_frames` of them, until one has a pose.
 /// A selection beyond the SCR query budget (FrameAccess::scrAffordable) is dropped, or, with
-/// `defer_frames` > 0, waits until the frames have paid for it, at most that many frames; it
-/// is then decided on a step that decides nothing else (the SCR query is made on the past
-/// frame, whose scan the caller keeps, and its prior goes on a past pose).
+/// `defer_frames` > 0, waits in line until the frames have paid for it, at most that many
+/// frames; it is then decided on a step that decides nothing else (the SCR query is made on
+/// the past frame, whose scan the caller keeps, and its prior goes on a past pose). While one
+/// waits, later selections queue behind it. Meant for sparse strategies: under a dense one
+/// the line holds ~defer_frames selections, most of them rejected when they expire.
 
 #include <algorithm>
 #include <deque>
@@ -22,6 +24,15 @@
 #include "lcl/frontends/strategies/selectors.hpp"
 
 namespace lcl::frontends {
+
+/// What a strategy does with a selected frame that has no SCR pose or is beyond the budget.
+struct ScrRetryParams {
+  /// A selected frame without an SCR pose passes its selection on to the following frames, up
+  /// to this many of them, until one has a pose.
+  std::size_t retry_frames = 0;
+  /// Frames a selection beyond the query budget waits for it (0: dropped at once).
+  std::size_t defer_frames = 0;
+};
 
 /// The outcome for one selected frame.
 struct StrategyDecision {
@@ -40,7 +51,7 @@ class Strategy {
  public:
   /// Throws InvalidArgument if `selector` or a filter is null.
   Strategy(std::unique_ptr<Selector> selector, std::vector<std::unique_ptr<Filter>> filters,
-           std::size_t retry_frames = 0, std::size_t defer_frames = 0);
+           ScrRetryParams retry = {});
 
   /// Frames between the newest one and the one decided.
   std::size_t delay() const { return delay_; }
@@ -70,10 +81,15 @@ class Strategy {
 
   std::unique_ptr<Selector> selector_;
   std::vector<std::unique_ptr<Filter>> filters_;
-  std::size_t retry_frames_ = 0;
-  std::size_t defer_frames_ = 0;
-  /// Selected frames waiting for the query budget, oldest first.
-  std::deque<std::size_t> deferred_;
+  ScrRetryParams retry_;
+  /// A selection waiting for the query budget: the frame to ask, and the frames after it its
+  /// selection may still pass to if it has no SCR pose.
+  struct Deferred {
+    std::size_t frame = 0;
+    std::size_t retries_left = 0;
+  };
+  /// Oldest first.
+  std::deque<Deferred> deferred_;
   std::size_t delay_ = 0;
   std::size_t next_frame_ = 0;
   /// Frames still to try after a selected frame without an SCR pose.
