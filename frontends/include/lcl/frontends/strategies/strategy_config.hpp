@@ -65,7 +65,7 @@ struct FusionConfig {
   /// its own: a query budget of 0.5 % of the frames (`fusion.max_query_fraction = 0.005`)
   /// whose key frames wait up to 400 frames for it (`scr_defer_frames`), and an anchor of 4
   /// samples 50 frames apart of which 3 must agree, instead of 8 samples 15 apart
-  /// (docs/strategies.md, "Turning").
+  /// (docs/strategies.md, "Turning at 0.5 % of the frames").
   static FusionConfig defaultsFor(StrategyKind kind);
 };
 
