@@ -428,6 +428,29 @@ TEST(FuseCommand, TheTurningStrategyKeepsToHalfAPercentOfTheFrames) {
             queries);
 }
 
+// --strategy with --config: the file is read over the defaults of the strategy the command line
+// names, so a file written for dense still gives turning its budget; a budget the file sets
+// (max_query_fraction: 0) wins over turning's.
+TEST(FuseCommand, AConfigIsReadOverTheDefaultsOfTheStrategyGiven) {
+  const TempDir dir;
+  const std::string config = dir.write("dense.yaml", "strategy: dense\nscr_retry_frames: 3\n");
+  const FuseRun r = fuse(dir, kDemo + "slam.tum", kDemo + "scr.tum",
+                         {"--config", config, "--strategy", "turning"});
+  ASSERT_EQ(r.run.exit_code, 0) << r.run.err;
+  const std::string metrics = io::testing::readText(r.out_dir + "/metrics.json");
+  const double queries = numberAfter(metrics, "scr_queries");
+  EXPECT_LE(queries, 10.0) << metrics;
+  EXPECT_GT(numberAfter(metrics, "query_budget"), 0.0) << metrics;
+  const TempDir unlimited_dir;
+  const std::string no_budget =
+      unlimited_dir.write("turning.yaml", "strategy: turning\nmax_query_fraction: 0\n");
+  const FuseRun unlimited =
+      fuse(unlimited_dir, kDemo + "slam.tum", kDemo + "scr.tum", {"--config", no_budget});
+  ASSERT_EQ(unlimited.run.exit_code, 0) << unlimited.run.err;
+  EXPECT_GT(numberAfter(io::testing::readText(unlimited.out_dir + "/metrics.json"), "scr_queries"),
+            queries);
+}
+
 TEST(FuseCommand, AConfigurationThatIsADirectoryIsAnError) {
   const TempDir dir;
   std::filesystem::create_directories(dir.file("config.yaml"));
