@@ -41,18 +41,16 @@ std::optional<StrategyDecision> Strategy::decide(FrameAccess& frames, std::size_
   const bool selected = selector_->select(frames, i);
   if (!selected && retries_left_ == 0) return std::nullopt;
   retries_left_ = selected ? retry_.retry_frames : retries_left_ - 1;
+  const bool can_pay = affordable(frames, i);
   // Behind the selections already waiting, or waiting itself if beyond the budget.
-  if (retry_.defer_frames > 0 && (!deferred_.empty() || !affordable(frames, i))) {
+  if (retry_.defer_frames > 0 && (!deferred_.empty() || !can_pay)) {
     deferred_.push_back({i, retries_left_});
     retries_left_ = 0;
     return std::nullopt;
   }
-  if (!affordable(frames, i)) {  // the selection is dropped, not passed on
+  if (!can_pay) {  // the selection is dropped, not passed on
     retries_left_ = 0;
-    StrategyDecision decision;
-    decision.frame = i;
-    decision.rejected_by = "query_budget";
-    return decision;
+    return beyondBudget(i);
   }
   StrategyDecision decision = check(frames, i);
   if (decision.rejected_by != "no_scr_pose") retries_left_ = 0;
@@ -74,14 +72,19 @@ std::optional<StrategyDecision> Strategy::decideDeferred(FrameAccess& frames, bo
     return decision;
   }
   if (!final && frames.newest() - waiting.frame <= retry_.defer_frames) return std::nullopt;
-  StrategyDecision decision;
-  decision.frame = waiting.frame;
-  decision.rejected_by = "query_budget";
+  const std::size_t expired = waiting.frame;
   deferred_.pop_front();
+  return beyondBudget(expired);
+}
+
+StrategyDecision Strategy::beyondBudget(std::size_t i) {
+  StrategyDecision decision;
+  decision.frame = i;
+  decision.rejected_by = "query_budget";
   return decision;
 }
 
-bool Strategy::affordable(FrameAccess& frames, std::size_t i) const {
+bool Strategy::affordable(const FrameAccess& frames, std::size_t i) const {
   const std::size_t first = i - std::min(i, scr_half_window_);
   const std::size_t last = std::min(frames.newest(), i + scr_half_window_);
   return frames.scrAffordable(first, last);

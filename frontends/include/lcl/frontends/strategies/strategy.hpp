@@ -77,7 +77,10 @@ class Strategy {
   /// The oldest deferred selection, if affordable now or older than defer_frames_ (or at the
   /// end of the stream, `final`).
   std::optional<StrategyDecision> decideDeferred(FrameAccess& frames, bool final);
-  bool affordable(FrameAccess& frames, std::size_t i) const;
+  /// Whether the SCR poses frame i's filters read around it fit in the query budget.
+  bool affordable(const FrameAccess& frames, std::size_t i) const;
+  /// The rejection of selected frame i for the query budget.
+  static StrategyDecision beyondBudget(std::size_t i);
 
   std::unique_ptr<Selector> selector_;
   std::vector<std::unique_ptr<Filter>> filters_;
