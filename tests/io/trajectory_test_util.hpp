@@ -7,20 +7,24 @@
 #include <string>
 
 #include "lcl/core/se3.hpp"
+#include "temp_dir.hpp"
 
 namespace lcl::io::testing_util {
 
-/// Writes `content` to a file named `name` in the test temp directory and returns its path.
-inline std::string writeTempFile(const std::string& name, const std::string& content) {
-  const std::string path = ::testing::TempDir() + "lcl_trajectory_" + name;
-  std::ofstream(path) << content;
-  return path;
+/// This process's scratch directory, removed with its files when the process exits (each
+/// test runs in its own process under ctest, so runs side by side do not share files).
+inline const testing::TempDir& processTempDir() {
+  static const testing::TempDir dir;
+  return dir;
 }
 
-/// A path in the test temp directory (the file is not created).
-inline std::string tempPath(const std::string& name) {
-  return ::testing::TempDir() + "lcl_trajectory_" + name;
+/// Writes `content` to a file named `name` in the scratch directory and returns its path.
+inline std::string writeTempFile(const std::string& name, const std::string& content) {
+  return processTempDir().write(name, content);
 }
+
+/// A path in the scratch directory (the file is not created).
+inline std::string tempPath(const std::string& name) { return processTempDir().file(name); }
 
 inline bool fileExists(const std::string& path) { return std::ifstream(path).good(); }
 
