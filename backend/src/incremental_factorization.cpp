@@ -100,29 +100,37 @@ void IncrementalSmoother::State::addSeed(int j) {
 
 namespace {
 
-/// accumulateFactor for the common case of 6-dimensional residuals on 6-dimensional
-/// variables, with fixed-size products (the dynamic-size ones pay Eigen's GEMM packing).
-/// Returns false, having changed nothing, for any other shape.
+/// accumulateFactor for the common case of 6-dimensional residuals on at most
+/// kMaxSixBySixVariables 6-dimensional variables, with the block kernels (the dynamic-size
+/// products pay Eigen's GEMM packing). Returns false, having changed nothing, for any other
+/// shape.
+constexpr std::uint32_t kMaxSixBySixVariables = 4;
+
 bool accumulateSixBySix(IncrementalSmoother::State& s, const int* pos, std::uint32_t count,
                         double sign) {
-  using Jacobian6 = Eigen::Map<const Matrix6>;
   const LinearizedFactor& lin = s.linearized;
-  if (lin.residual.size() != 6) return false;
+  if (lin.residual.size() != 6 || count > kMaxSixBySixVariables) return false;
   for (std::uint32_t a = 0; a < count; ++a) {
     if (lin.jacobians[a].rows() != 6 || lin.jacobians[a].cols() != 6) return false;
   }
+  // H(a, c) += sign J_a^T J_c as the kernels' C -= A B^T with A = -sign J_a^T, B = J_c^T.
+  Matrix6 J_transposed[kMaxSixBySixVariables];
+  Matrix6 scaled[kMaxSixBySixVariables];
+  for (std::uint32_t a = 0; a < count; ++a) {
+    J_transposed[a] = Eigen::Map<const Matrix6>(lin.jacobians[a].data()).transpose();
+    scaled[a] = -sign * J_transposed[a];
+  }
   const Eigen::Map<const Vector6> r(lin.residual.data());
   for (std::uint32_t a = 0; a < count; ++a) {
-    const Jacobian6 Ja(lin.jacobians[a].data());
     VarNode& na = s.mutableNode(pos[a]);
     s.addSeed(pos[a]);
-    na.b.noalias() -= sign * (Ja.transpose() * r);
-    na.H_diag.noalias() += sign * (Ja.transpose() * Ja);
+    na.b.noalias() += scaled[a] * r;
+    kernels::subtractProductTransposed(scaled[a], J_transposed[a], na.H_diag);
     for (std::uint32_t c = 0; c < count; ++c) {
       if (pos[c] >= pos[a]) continue;  // store H(a, c) for a > c in column c
-      const Jacobian6 Jc(lin.jacobians[c].data());
-      offDiagonalBlock(s.mutableNode(pos[c]), pos[a], s.num_H_blocks).noalias() +=
-          sign * (Ja.transpose() * Jc);
+      kernels::subtractProductTransposed(
+          scaled[a], J_transposed[c],
+          offDiagonalBlock(s.mutableNode(pos[c]), pos[a], s.num_H_blocks));
     }
   }
   return true;
