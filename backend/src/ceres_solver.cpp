@@ -12,7 +12,9 @@
 
 #include <ceres/ceres.h>
 
+#include <atomic>
 #include <exception>
+#include <mutex>
 #include <string>
 #include <variant>
 #include <vector>
@@ -125,11 +127,35 @@ class KernelLoss final : public ceres::LossFunction {
   RobustKernelPtr kernel_;
 };
 
+/// The first exception a factor threw during the solve. It must not unwind through Ceres (with
+/// num_threads > 1 that ends the process): Evaluate() reports a failed evaluation instead, the
+/// solve is aborted after the iteration, and the caller gets the exception.
+class FactorFailure final : public ceres::IterationCallback {
+ public:
+  void record() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (!first_) first_ = std::current_exception();
+    failed_ = true;
+  }
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+    return failed_ ? ceres::SOLVER_ABORT : ceres::SOLVER_CONTINUE;
+  }
+  void rethrow() const {
+    if (first_) std::rethrow_exception(first_);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::exception_ptr first_;
+  std::atomic<bool> failed_{false};
+};
+
 /// Residual and Jacobians of one lcl factor. A NoiseModelFactor reports its whitened residual
 /// (its kernel goes to a KernelLoss); any other factor its linearize() output.
 class FactorCost final : public ceres::CostFunction {
  public:
-  FactorCost(FactorPtr factor, const Values& initial) : factor_(std::move(factor)) {
+  FactorCost(FactorPtr factor, const Values& initial, FactorFailure& failure)
+      : factor_(std::move(factor)), failure_(failure) {
     noise_factor_ = dynamic_cast<const NoiseModelFactor*>(factor_.get());
     set_num_residuals(factor_->dim());
     for (Key key : factor_->keys()) {
@@ -141,6 +167,16 @@ class FactorCost final : public ceres::CostFunction {
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
+    try {
+      return evaluate(parameters, residuals, jacobians);
+    } catch (...) {
+      failure_.record();
+      return false;
+    }
+  }
+
+ private:
+  bool evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
     const KeyVector& keys = factor_->keys();
     for (std::size_t k = 0; k < keys.size(); ++k) {
       local_.update(keys[k], fromAmbient(local_.valueAt(keys[k]), parameters[k]));
@@ -168,8 +204,8 @@ class FactorCost final : public ceres::CostFunction {
     return true;
   }
 
- private:
   FactorPtr factor_;
+  FactorFailure& failure_;
   const NoiseModelFactor* noise_factor_ = nullptr;
   mutable Values local_;
   mutable LinearizedFactor lin_;
@@ -240,6 +276,7 @@ OptimizationResult optimizeCeres(const FactorGraph& graph, const Values& initial
   const KeyVector keys = initial.keys();
   std::vector<std::vector<double>> storage(keys.size());
   std::unordered_map<Key, double*> block_of_key;
+  FactorFailure failure;
   ceres::Problem problem;
   for (std::size_t v = 0; v < keys.size(); ++v) {
     const Value& value = initial.valueAt(keys[v]);
@@ -256,7 +293,7 @@ OptimizationResult optimizeCeres(const FactorGraph& graph, const Values& initial
     if (noise_factor && noise_factor->noiseModel().isRobust()) {
       loss = new KernelLoss(noise_factor->noiseModel().kernel());
     }
-    problem.AddResidualBlock(new FactorCost(factor, initial), loss, blocks);
+    problem.AddResidualBlock(new FactorCost(factor, initial, failure), loss, blocks);
   }
 
   ceres::Solver::Options options;
@@ -270,12 +307,14 @@ OptimizationResult optimizeCeres(const FactorGraph& graph, const Values& initial
   options.logging_type = ceres::SILENT;
   options.minimizer_progress_to_stdout = false;
   ProgressRelay progress(params.on_iteration, stopwatch);
+  options.callbacks.push_back(&failure);
   if (params.on_iteration) options.callbacks.push_back(&progress);
   ceres::Solver::Summary ceres_summary;
   {
     const internal::SerialOpenMpScope serial;  // Ceres factorizes with the same CHOLMOD
     ceres::Solve(options, &problem, &ceres_summary);
   }
+  failure.rethrow();
   progress.rethrowFailure();
 
   OptimizationResult result{initial, {}};

@@ -327,6 +327,46 @@ TEST(BatchSolverProgress, AnExceptionOfTheCallbackEndsTheSolveAndReachesTheCalle
   }
 }
 
+/// r(x) = x - 1 on a Vector1 that throws once x has left its start, 0.
+class ThrowsAwayFromTheStart final : public Factor {
+ public:
+  explicit ThrowsAwayFromTheStart(Key key) : Factor({key}) {}
+  int dim() const override { return 1; }
+  double error(const Values& values) const override {
+    const double r = residualAt(values);
+    return 0.5 * r * r;
+  }
+  void linearize(const Values& values, LinearizedFactor& out) const override {
+    out.residual = VectorX::Constant(1, residualAt(values));
+    out.jacobians.assign(1, MatrixX::Constant(1, 1, 1.0));
+  }
+
+ private:
+  double residualAt(const Values& values) const {
+    const double x = values.at<Vector1>(keys()[0])(0);
+    if (x != 0.0) throw std::domain_error("left the start");
+    return x - 1.0;
+  }
+};
+
+// Ceres evaluates the factors on its own threads: the exception must reach the caller all the
+// same (before, with two threads, the process usually died).
+TEST(BatchSolvers, AnExceptionOfAFactorReachesTheCaller) {
+  TestProblem p;
+  for (int k = 0; k < 64; ++k) {
+    p.graph.emplace<ThrowsAwayFromTheStart>(X(k));
+    p.initial.insert(X(k), Vector1(0.0));
+  }
+  for (SolverKind kind : kBatchSolvers) {
+    EXPECT_THROW(solve(kind, p.graph, p.initial), std::domain_error) << nameOf(kind);
+  }
+  for (int threads : {1, 2, 4}) {
+    CeresParams params;
+    params.num_threads = threads;
+    EXPECT_THROW(optimizeCeres(p.graph, p.initial, params), std::domain_error) << threads;
+  }
+}
+
 TEST(ReplayProgress, EveryVertexIsReportedOnceInOrder) {
   const TestProblem p = noisyLoop(12, 0.01);
   std::vector<std::size_t> done;
