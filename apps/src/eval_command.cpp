@@ -54,7 +54,7 @@ void run(const EvalOptions& options) {
   }
   if (params.association == eval::Association::kByTime) {
     requireTimeOverlap(estimate.poses, options.estimate, ground_truth.poses, options.ground_truth,
-                       params.time_association);
+                       params.time_association, "--max-dt");
   }
   const eval::Metrics metrics = eval::computeMetrics(estimate.poses, ground_truth.poses, params);
   std::cout << eval::formatMetrics(metrics);
@@ -87,7 +87,8 @@ void addEvalCommand(CLI::App& app) {
                   "time | index (default: time, or index if a KITTI file has no times)")
       ->check(CLI::IsMember({"time", "index"}));
   cmd->add_option("--max-dt", options->max_time_difference_s,
-                  "largest time difference of a pair (s, default 0.02)");
+                  "largest time difference of a pair (s, default 0.02)")
+      ->check(positiveFiniteNumber());
   cmd->add_option("--body-extrinsic", options->body_extrinsic,
                   "pose of the ground truth's body in the estimate's body, 'tx ty tz qx qy qz "
                   "qw' or nclt-pin-slam: the estimate is moved into the ground truth's body");

@@ -47,7 +47,15 @@ struct FuseOptions {
   double max_query_fraction = -1.0;  // < 0: the config's
   std::string body_extrinsic;        // empty: the SLAM and SCR bodies are one
   double scr_max_dt_s = io::AssociationParams{}.max_time_difference_s;
+  double gt_max_dt_s = eval::MetricsParams{}.time_association.max_time_difference_s;
 };
+
+/// How the ground truth is paired with the SLAM, fused and SCR poses' times.
+io::AssociationParams groundTruthAssociation(const FuseOptions& o) {
+  io::AssociationParams params = eval::MetricsParams{}.time_association;
+  params.max_time_difference_s = o.gt_max_dt_s;
+  return params;
+}
 
 struct FuseInputs {
   io::Trajectory slam;
@@ -147,7 +155,7 @@ FuseInputs readInputs(const FuseOptions& o) {
   }
   if (!o.gt.empty()) {
     in.gt = readGroundTruth(o, in.slam);
-    requireTimeOverlap(in.slam, o.slam, *in.gt, o.gt, eval::MetricsParams{}.time_association);
+    requireTimeOverlap(in.slam, o.slam, *in.gt, o.gt, groundTruthAssociation(o), "--gt-max-dt");
   }
   if (!o.loops.empty()) {
     in.loops = io::readLoopClosures(o.loops);
@@ -171,7 +179,15 @@ frontends::FusionConfig makeConfig(const FuseOptions& o) {
       o.config.empty()
           ? frontends::FusionConfig::defaultsFor(strategy.value_or(frontends::StrategyKind::kDense))
           : frontends::loadFusionConfig(o.config, strategy);
-  if (o.interval > 0) c.interval_frames = o.interval;
+  if (o.interval > 0) {
+    if (c.strategy != frontends::StrategyKind::kInterval) {
+      const std::string source =
+          o.config.empty() ? std::string("the default strategy is ") : o.config + " sets strategy ";
+      throw InvalidArgument("--interval applies to the interval strategy, and " + source +
+                            frontends::toString(c.strategy) + ": give --strategy interval");
+    }
+    c.interval_frames = o.interval;
+  }
   if (o.anchor == "gt-first") c.fusion.anchor_mode = frontends::AnchorMode::kGroundTruthFirst;
   if (o.anchor == "estimate") c.fusion.anchor_mode = frontends::AnchorMode::kEstimate;
   if (o.max_query_fraction >= 0.0) c.fusion.max_query_fraction = o.max_query_fraction;
@@ -185,14 +201,15 @@ frontends::FusionConfig makeConfig(const FuseOptions& o) {
 }
 
 /// The ground-truth pose at the first SLAM frame's time (for --anchor gt-first).
-SE3 groundTruthAtFirstFrame(const FuseInputs& in) {
+SE3 groundTruthAtFirstFrame(const FuseInputs& in, const FuseOptions& o) {
   if (!in.gt) throw InvalidArgument("--anchor gt-first needs --gt");
-  const auto pairs = io::associateByTime({in.slam.front().t}, io::timesOf(*in.gt));
+  const io::AssociationParams params = groundTruthAssociation(o);
+  const auto pairs = io::associateByTime({in.slam.front().t}, io::timesOf(*in.gt), params);
   if (pairs.empty()) {
-    throw InvalidArgument(
-        "--anchor gt-first: no ground-truth pose within 0.02 s of the first "
-        "SLAM frame (t = " +
-        std::to_string(in.slam.front().t) + " s)");
+    throw InvalidArgument("--anchor gt-first: no ground-truth pose within " +
+                          numberForMessage(params.max_time_difference_s) +
+                          " s of the first SLAM frame (t = " + std::to_string(in.slam.front().t) +
+                          " s; --gt-max-dt widens the tolerance)");
   }
   return (*in.gt)[pairs.front().second].T_world_body;
 }
@@ -244,7 +261,7 @@ void runFuse(const FuseOptions& o) {
   io::OutputDirectory out_dir(o.out);  // before the run, not after it
   std::optional<SE3> first;
   if (config.fusion.anchor_mode == frontends::AnchorMode::kGroundTruthFirst) {
-    first = groundTruthAtFirstFrame(in);
+    first = groundTruthAtFirstFrame(in, o);
   }
   frontends::FusionPipeline pipeline = frontends::makeFusionPipeline(
       config, [&](std::size_t frame) { return in.scr_by_frame[frame]; }, first);
@@ -286,11 +303,13 @@ void runFuse(const FuseOptions& o) {
     layers.highlighted.push_back(fused[frame].T_world_body.translation());
   if (in.gt) {
     eval::MetricsParams world;  // globally referenced: no alignment
-    eval::MetricsParams first_pose;
+    world.time_association = groundTruthAssociation(o);
+    eval::MetricsParams first_pose = world;
     first_pose.alignment = eval::Alignment::kFirstPose;
     const eval::Metrics slam_m = eval::computeMetrics(in.slam, *in.gt, first_pose);
-    eval::MetricsParams scr_world = world;  // the SCR stamps as --scr-max-dt pairs them
-    scr_world.time_association.max_time_difference_s = o.scr_max_dt_s;
+    // The SCR poses are stamped on the SLAM clock or off it by up to --scr-max-dt.
+    eval::MetricsParams scr_world = world;
+    scr_world.time_association.max_time_difference_s = std::max(o.scr_max_dt_s, o.gt_max_dt_s);
     const eval::Metrics scr_m = eval::computeMetrics(in.scr_trajectory, *in.gt, scr_world);
     const eval::Metrics fused_m = eval::computeMetrics(fused, *in.gt, world);
     json.add("slam", metricsJson(slam_m))
@@ -390,8 +409,21 @@ void addFuseCommand(CLI::App& app) {
   cmd->add_option("--scr-max-dt", options->scr_max_dt_s,
                   "largest |t_SCR - t_SLAM| (s) that pairs an SCR pose with a frame (0.02)")
       ->check(positiveFiniteNumber());
+  cmd->add_option("--gt-max-dt", options->gt_max_dt_s,
+                  "largest |t_GT - t| (s) that pairs a ground-truth pose with a SLAM, fused or "
+                  "SCR pose (0.02)")
+      ->check(positiveFiniteNumber());
   cmd->add_option("--out", options->out, "output folder")->required()->check(nonEmptyPath());
-  cmd->callback([options] { runFuse(*options); });
+  cmd->callback([options] {
+    if (options->interval > 0 && !options->strategy.empty() && options->strategy != "interval") {
+      throw CLI::ValidationError(
+          "--interval", "applies to --strategy interval, not --strategy " + options->strategy);
+    }
+    if (options->anchor == "gt-first" && options->gt.empty()) {
+      throw CLI::ValidationError("--anchor", "gt-first needs --gt");
+    }
+    runFuse(*options);
+  });
 }
 
 }  // namespace lcl::apps

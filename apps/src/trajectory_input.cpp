@@ -34,7 +34,7 @@ std::string timeSpan(const io::Trajectory& poses) {
 
 void requireTimeOverlap(const io::Trajectory& estimate, const std::string& estimate_path,
                         const io::Trajectory& ground_truth, const std::string& ground_truth_path,
-                        const io::AssociationParams& params) {
+                        const io::AssociationParams& params, const std::string& tolerance_option) {
   if (estimate.empty() || ground_truth.empty()) return;  // the readers reject empty files
   if (!io::associateByTime(io::timesOf(estimate), io::timesOf(ground_truth), params).empty()) {
     return;
@@ -42,7 +42,8 @@ void requireTimeOverlap(const io::Trajectory& estimate, const std::string& estim
   throw InvalidArgument(ground_truth_path + ": no pose within " +
                         numberForMessage(params.max_time_difference_s) + " s of a pose of " +
                         estimate_path + " (its times " + timeSpan(ground_truth) + ", theirs " +
-                        timeSpan(estimate) + "): are they stamped on the same time base?");
+                        timeSpan(estimate) + "): are they stamped on the same time base? (" +
+                        tolerance_option + " widens the tolerance)");
 }
 
 }  // namespace lcl::apps

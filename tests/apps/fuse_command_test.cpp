@@ -324,6 +324,49 @@ TEST(FuseCommand, ScrStampsOffsetBeyondTheToleranceNeedAWiderScrMaxDt) {
       << zero.run.err;
 }
 
+// Ground truth stamped 0.03 s after the SLAM frames: paired (metrics, gt-first anchor) only
+// with a wider --gt-max-dt, which the error names.
+TEST(FuseCommand, GroundTruthStampsOffsetBeyondTheToleranceNeedAWiderGtMaxDt) {
+  const TempDir dir;
+  const std::string slam = dir.write("slam.tum", straightTum());
+  const std::string gt = dir.write("gt.tum", straightTum(0.03));
+  const FuseRun narrow = fuse(dir, slam, slam, {"--gt", gt});
+  expectOneErrorLine(narrow, gt, "no pose within 0.02 s of a pose of " + slam);
+  EXPECT_NE(narrow.run.err.find("--gt-max-dt widens the tolerance"), std::string::npos)
+      << narrow.run.err;
+  for (const char* anchor : {"estimate", "gt-first"}) {
+    const FuseRun wider =
+        fuse(dir, slam, slam, {"--gt", gt, "--gt-max-dt", "0.04", "--anchor", anchor});
+    ASSERT_EQ(wider.run.exit_code, 0) << anchor << ": " << wider.run.err;
+    const std::string metrics = io::testing::readText(wider.out_dir + "/metrics.json");
+    EXPECT_LT(metricOf(metrics, "fused", "ate_m"), 1e-3) << anchor;
+    EXPECT_LT(metricOf(metrics, "scr", "ate_m"), 1e-3) << anchor;
+  }
+}
+
+// Options that contradict each other are usage errors, not silently dropped.
+TEST(FuseCommand, ContradictoryOptionsAreUsageErrors) {
+  const TempDir dir;
+  const std::string slam = dir.write("slam.tum", straightTum());
+  const FuseRun dense = fuse(dir, slam, slam, {"--strategy", "dense", "--interval", "50"});
+  EXPECT_EQ(dense.run.exit_code, 2);
+  EXPECT_NE(dense.run.err.find("--interval: applies to --strategy interval, not --strategy dense"),
+            std::string::npos)
+      << dense.run.err;
+  expectOneErrorLine(fuse(dir, slam, slam, {"--interval", "50"}), "--interval",
+                     "the default strategy is dense: give --strategy interval");
+  const std::string config = dir.write("turning.yaml", "strategy: turning\n");
+  expectOneErrorLine(fuse(dir, slam, slam, {"--config", config, "--interval", "50"}), config,
+                     "sets strategy turning: give --strategy interval");
+  const FuseRun no_gt = fuse(dir, slam, slam, {"--anchor", "gt-first"});
+  EXPECT_EQ(no_gt.run.exit_code, 2);
+  EXPECT_NE(no_gt.run.err.find("--anchor: gt-first needs --gt"), std::string::npos)
+      << no_gt.run.err;
+  EXPECT_TRUE(isEmptyOrAbsent(no_gt.out_dir));
+  const FuseRun interval = fuse(dir, slam, slam, {"--strategy", "interval", "--interval", "50"});
+  EXPECT_EQ(interval.run.exit_code, 0) << interval.run.err;
+}
+
 // SCR on part of the run, and SCR timestamps given twice: both said, the run goes on.
 TEST(FuseCommand, PartialOrRepeatedScrIsNoted) {
   const TempDir dir;
