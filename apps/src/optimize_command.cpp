@@ -48,6 +48,7 @@ struct OptimizeOptions {
   bool incremental = false;  // replay through the IncrementalSmoother instead of a batch solve
   int max_iterations = 0;    // 0 = the solver's default
   int relinearize_skip = 1;  // --incremental: IncrementalSmootherParams::relinearize_skip
+  int settle = 0;            // --incremental: relinearizeAll() steps after the last vertex, at most
 };
 
 /// The graph as read, and the factor graphs built from it.
@@ -69,6 +70,8 @@ struct OptimizeReport {
   double anchor_error = 0.0;   // the anchor prior at the result
   double init_time_s = 0.0;
   std::vector<double> update_ms;  // --incremental: time of each update
+  int settle_steps = 0;           // --incremental: relinearizeAll() steps made
+  bool settled = false;           // --incremental: the estimate stopped moving in them
 };
 
 backend::IncrementalSmootherParams smootherParams(const OptimizeOptions& options) {
@@ -165,8 +168,8 @@ OptimizeReport optimize(const PoseGraphProblem& problem, const OptimizeOptions& 
     ProgressClock clock;
     const auto start = std::chrono::steady_clock::now();
     backend::ReplayResult replay = backend::replayIncrementally(
-        problem.edges.factors(), initial, {problem.anchor_prior}, smootherParams(options), 0,
-        [&](std::size_t done, std::size_t vertices) {
+        problem.edges.factors(), initial, {problem.anchor_prior}, smootherParams(options),
+        options.settle, [&](std::size_t done, std::size_t vertices) {
           if (!clock.due()) return;
           std::fprintf(stderr, "lcl optimize: vertex %zu of %zu replayed (%.1f s)\n", done,
                        vertices, secondsSince(start));
@@ -176,6 +179,8 @@ OptimizeReport optimize(const PoseGraphProblem& problem, const OptimizeOptions& 
     report.result.summary.message = "replayed one update per vertex";
     report.result.summary.solve_time_s = replay.total_time_s;
     report.update_ms = std::move(replay.update_ms);
+    report.settle_steps = replay.settle_updates;
+    report.settled = replay.settled;
   } else {
     report.result = solveBatch(problem, initial, options);
     const backend::Summary& summary = report.result.summary;
@@ -202,6 +207,10 @@ void printSummary(const PoseGraphProblem& problem, const OptimizeOptions& option
     std::printf("  updates %d, update p50 %.3f ms, p99 %.3f ms, max %.3f ms\n", summary.iterations,
                 eval::percentile(report.update_ms, 0.5), eval::percentile(report.update_ms, 0.99),
                 eval::percentile(report.update_ms, 1.0));
+    if (options.settle > 0) {
+      std::printf("  settle steps %d (%s)\n", report.settle_steps,
+                  report.settled ? "the estimate stopped moving" : "stopped at --settle");
+    }
   } else {
     std::printf("  solver %s, init %s (%.3f s)\n", options.solver.c_str(), options.init.c_str(),
                 report.init_time_s);
@@ -264,7 +273,8 @@ void writeJson(const std::string& path, const PoseGraphProblem& problem,
                    {"total_time_s", jsonNumber(summary.solve_time_s)},
                    {"update_ms_p50", jsonNumber(eval::percentile(report.update_ms, 0.5))},
                    {"update_ms_p99", jsonNumber(eval::percentile(report.update_ms, 0.99))},
-                   {"update_ms_max", jsonNumber(eval::percentile(report.update_ms, 1.0))}});
+                   {"update_ms_max", jsonNumber(eval::percentile(report.update_ms, 1.0))},
+                   {"settle_steps", std::to_string(report.settle_steps)}});
   }
   io::writeFileAtomically(path, [&](std::ostream& out) {
     out << "{\n";
@@ -329,6 +339,13 @@ void addOptimizeCommand(CLI::App& app) {
           ->check(positiveInteger())
           ->capture_default_str();
   relinearize_skip->needs(incremental);
+  command
+      ->add_option("--settle", options->settle,
+                   "--incremental: after the last vertex, up to N relinearizations of the whole "
+                   "graph (Gauss-Newton steps, in total_time_s) until the estimate stops moving: "
+                   "the batch optimum (default 0, as the iSAM2 benchmarks)")
+      ->check(CLI::NonNegativeNumber)
+      ->needs(incremental);
   incremental->excludes(solver)->excludes(max_iterations);
   command->callback([options] { runOptimize(*options); });
 }

@@ -94,7 +94,7 @@ ReplayResult replayIncrementally(const std::vector<FactorPtr>& factors, const Va
   if (!pending.empty()) smoother.update({}, pending);  // never constrained: throws, naming it
   for (; result.settle_updates < max_settle_updates && !result.settled; ++result.settle_updates) {
     const Values before = smoother.estimate();
-    result.total_time_s += smoother.update({}, {}).time_s;
+    result.total_time_s += smoother.relinearizeAll().time_s;
     const Values after = smoother.estimate();
     double change = 0.0;
     for (Key key : keys) {

@@ -249,6 +249,16 @@ std::vector<RelinearizationMove> takeRelinearizationMoves(IncrementalSmoother::S
   return moves;
 }
 
+/// Every variable whose delta is not zero, with that delta; clears the candidates.
+std::vector<RelinearizationMove> takeEveryMove(IncrementalSmoother::State& s) {
+  takeRelinearizationMoves(s);
+  std::vector<RelinearizationMove> moves;
+  for (std::size_t p = 0; p < s.delta.size(); ++p) {
+    if (!(s.delta[p].array() == 0.0).all()) moves.push_back({static_cast<int>(p), s.delta[p]});
+  }
+  return moves;
+}
+
 /// Moves the linearization points by `moves` and relinearizes the factors on them.
 void relinearize(IncrementalSmoother::State& s, const std::vector<RelinearizationMove>& moves) {
   if (moves.empty()) return;
@@ -313,13 +323,12 @@ FactorId addFactor(IncrementalSmoother::State& s, const FactorPtr& factor) {
   return id;
 }
 
-}  // namespace
-
-UpdateResult IncrementalSmoother::update(const std::vector<FactorPtr>& new_factors,
-                                         const Values& new_values,
-                                         const std::vector<FactorId>& factors_to_remove) {
+/// update() and relinearizeAll(): `relinearize_all` moves every variable, not only those past
+/// their threshold at a relinearization step.
+UpdateResult runUpdate(IncrementalSmoother::State& s, const std::vector<FactorPtr>& new_factors,
+                       const Values& new_values, const std::vector<FactorId>& factors_to_remove,
+                       bool relinearize_all) {
   const auto t0 = std::chrono::steady_clock::now();
-  State& s = *state_;
   validateUpdate(s, new_factors, new_values, factors_to_remove);
   UpdateResult result;
   std::vector<int> moved;  // positions whose linearization point moved, before any reorder
@@ -330,8 +339,9 @@ UpdateResult IncrementalSmoother::update(const std::vector<FactorPtr>& new_facto
   try {
     addVariables(s, new_values);
     for (FactorId id : factors_to_remove) removeFactor(s, id);
-    if (relinearizationStep(s, ++s.update_count)) {
-      const std::vector<RelinearizationMove> moves = takeRelinearizationMoves(s);
+    if (relinearizationStep(s, ++s.update_count) || relinearize_all) {
+      const std::vector<RelinearizationMove> moves =
+          relinearize_all ? takeEveryMove(s) : takeRelinearizationMoves(s);
       relinearize(s, moves);
       for (const RelinearizationMove& move : moves) moved.push_back(move.position);
     }
@@ -383,5 +393,15 @@ UpdateResult IncrementalSmoother::update(const std::vector<FactorPtr>& new_facto
   result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }
+
+}  // namespace
+
+UpdateResult IncrementalSmoother::update(const std::vector<FactorPtr>& new_factors,
+                                         const Values& new_values,
+                                         const std::vector<FactorId>& factors_to_remove) {
+  return runUpdate(*state_, new_factors, new_values, factors_to_remove, false);
+}
+
+UpdateResult IncrementalSmoother::relinearizeAll() { return runUpdate(*state_, {}, {}, {}, true); }
 
 }  // namespace lcl::backend

@@ -216,6 +216,17 @@ TEST(OptimizeCommand, IncrementalReplayReachesTheBatchOptimum) {
   const testing::CliRun batch_with_skip =
       runLcl(dir, {"optimize", "--input", kPose3Example, "--relinearize-skip", "10"});
   EXPECT_NE(batch_with_skip.exit_code, 0) << "--relinearize-skip needs --incremental";
+
+  // Settle steps (relinearizations of the whole graph) take the replay to the batch optimum:
+  // Gauss-Newton converges linearly on this graph's large residuals, so 40 steps.
+  const testing::FlatJson settled = run({"--incremental", "--settle", "40"}, "settled.json");
+  ASSERT_FALSE(settled.empty());
+  EXPECT_EQ(settled.at("settle_steps"), "40");
+  EXPECT_NEAR(std::stod(settled.at("final_error")), batch_error, 1e-5 * batch_error);
+  EXPECT_EQ(replay.at("settle_steps"), "0");
+  const testing::CliRun batch_with_settle =
+      runLcl(dir, {"optimize", "--input", kPose3Example, "--settle", "3"});
+  EXPECT_EQ(batch_with_settle.exit_code, 2) << "--settle needs --incremental";
 }
 
 }  // namespace

@@ -183,6 +183,27 @@ TEST(IncrementalSmoother, ForeignExceptionInAReorderLeavesItToTheStep) {
   EXPECT_EQ(smoother.marginalCovariance(Key(39)), covariance);
 }
 
+// relinearizeAll() moves x20, whose fragile factor then throws: under the undo log, so the
+// state is as before, and once that factor is removed everything relinearizes.
+TEST(IncrementalSmoother, AFailedRelinearizationOfEverythingLeavesTheStateUnchanged) {
+  const auto g = testing::makeLoopGraph(40, 3);
+  IncrementalSmoother smoother;
+  std::vector<FactorPtr> first = g.anchorsThenFactors();
+  first.push_back(std::make_shared<FragilePrior>(Key(20), g.initial.at<SE3>(Key(20))));
+  const FactorId fragile = smoother.update(first, g.initial).new_factor_ids.back();
+  const Values before = smoother.estimate();
+  const double error = smoother.error();
+  const MatrixX covariance = smoother.marginalCovariance(Key(39));
+  EXPECT_THROW(smoother.relinearizeAll(), std::domain_error);
+  EXPECT_EQ(smoother.error(), error);
+  for (Key key : before.keys()) {
+    ASSERT_TRUE(smoother.estimate<SE3>(key).isApprox(before.at<SE3>(key), 0.0)) << key;
+  }
+  EXPECT_EQ(smoother.marginalCovariance(Key(39)), covariance);
+  smoother.update({}, Values(), {fragile});
+  EXPECT_EQ(smoother.relinearizeAll().variables_relinearized, before.size());
+}
+
 /// A prior that counts its linearizations and throws from the `throw_from`-th on.
 class CountingPrior final : public Factor {
  public:

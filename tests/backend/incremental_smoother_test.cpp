@@ -9,6 +9,7 @@
 #include "lcl/backend/incremental_smoother.hpp"
 #include "lcl/backend/levenberg_marquardt.hpp"
 #include "lcl/backend/marginals.hpp"
+#include "lcl/factors/loop_closure_factor.hpp"
 #include "test_graphs.hpp"
 
 namespace lcl::backend {
@@ -305,6 +306,73 @@ TEST(IncrementalSmoother, DefaultParamsReachOptimumWithinTolerance) {
   const Values optimum = batchOptimum(g.all(), g.initial);
   const ReplayResult replay = replayIncrementally(g.factors, g.initial, g.anchors);
   EXPECT_LT(replay.final_error, 1.01 * g.all().error(optimum) + 1e-6);
+}
+
+// A circle of noisy odometry closed by one robust (Cauchy) loop closure, added last with the
+// drift as its residual: at that linearization it is down-weighted, its correction stays under
+// the relinearization threshold, and updates alone keep that weight. relinearizeAll() steps
+// re-weight it and reach the batch optimum.
+TEST(IncrementalSmoother, RelinearizingEverythingReachesTheBatchOptimumOfARobustGraph) {
+  const int n = 60;
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  const NoiseModel odo =
+      NoiseModel::Diagonal((Vector6() << 0.01, 0.01, 0.01, 0.05, 0.05, 0.05).finished());
+  auto truth = [&](int i) {
+    const double a = 2.0 * 3.14159265358979 * i / n;
+    return SE3(SO3::Exp(Vector3(0, 0, a + 1.5707963267949)),
+               Vector3(20 * std::cos(a), 20 * std::sin(a), 0));
+  };
+  FactorGraph graph;
+  Values initial;
+  IncrementalSmoother smoother;  // default params: threshold 0.1
+  for (int i = 0; i < n; ++i) {
+    std::vector<FactorPtr> factors;
+    if (i == 0) {
+      factors.push_back(
+          std::make_shared<PriorFactor>(Key(0), truth(0), NoiseModel::Isotropic(6, 1e-3)));
+      initial.insert(Key(0), truth(0));
+    } else {
+      Vector6 xi;
+      for (int e = 0; e < 6; ++e) xi[e] = noise(rng) * (e < 3 ? 0.01 : 0.05);
+      const SE3 meas = truth(i - 1).between(truth(i)) * SE3::Exp(xi);
+      factors.push_back(std::make_shared<BetweenFactor>(Key(i - 1), Key(i), meas, odo));
+      initial.insert(Key(i), initial.at<SE3>(Key(i - 1)) * meas);
+    }
+    if (i == n - 1) {
+      factors.push_back(std::make_shared<LoopClosureFactor>(Key(n - 1), Key(0),
+                                                            truth(n - 1).between(truth(0)), odo));
+    }
+    Values value;
+    value.insert(Key(i), initial.valueAt(Key(i)));
+    for (const FactorPtr& f : factors) graph.add(f);
+    smoother.update(factors, value);
+  }
+  for (int k = 0; k < 20; ++k) smoother.update();
+  const double optimum = graph.error(batchOptimum(graph, initial));
+  EXPECT_GT(smoother.error(), 1.2 * optimum) << "updates alone reached the optimum";
+  double previous = smoother.error();
+  for (int k = 0; k < 30; ++k) {
+    const UpdateResult step = smoother.relinearizeAll();
+    EXPECT_EQ(step.variables_relinearized, static_cast<std::size_t>(n)) << "step " << k;
+    const double error = smoother.error();
+    if (std::abs(previous - error) < 1e-12 * optimum) break;
+    previous = error;
+  }
+  EXPECT_NEAR(smoother.error(), optimum, 1e-9 * optimum);
+  EXPECT_LT(maxPoseDifference(smoother.estimate(), batchOptimum(graph, initial)), 1e-6);
+}
+
+// The replay with settle steps ends at the batch optimum on a graph where it stops above it.
+TEST(IncrementalSmoother, SettleStepsTakeTheReplayToTheBatchOptimum) {
+  const auto g = makeLoopGraph(100, 9);
+  const double optimum = g.all().error(batchOptimum(g.all(), g.initial));
+  const ReplayResult plain = replayIncrementally(g.factors, g.initial, g.anchors);
+  EXPECT_GT(plain.final_error, optimum * (1 + 1e-6));
+  const ReplayResult settled = replayIncrementally(g.factors, g.initial, g.anchors, {}, 20);
+  EXPECT_TRUE(settled.settled);
+  EXPECT_GE(settled.settle_updates, 1);
+  EXPECT_NEAR(settled.final_error, optimum, 1e-9 * optimum);
 }
 
 TEST(IncrementalSmoother, ReplayPlacesAVertexWithOnlyLaterNeighbours) {

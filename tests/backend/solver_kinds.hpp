@@ -1,6 +1,6 @@
 #pragma once
 // The solvers the shared parameterized test runs: the batch solvers, Ceres and the incremental
-// smoother (replayed one vertex at a time, then updated without new factors until it settles).
+// smoother (replayed one vertex at a time, then relinearized as a whole until it settles).
 
 #include <string>
 
@@ -28,8 +28,8 @@ inline std::string nameOf(SolverKind kind) {
 }
 
 /// The smoother fed as a replay (replayIncrementally: vertices in key order, each with the
-/// factors whose keys are all known by then), then updated without new factors until the
-/// estimate stops moving.
+/// factors whose keys are all known by then), then relinearized as a whole until the estimate
+/// stops moving.
 inline OptimizationResult solveIncrementally(const FactorGraph& graph, const Values& initial) {
   IncrementalSmootherParams params;
   params.relinearize_threshold = 1e-9;

@@ -136,6 +136,15 @@ class IncrementalSmoother {
   UpdateResult update(const std::vector<FactorPtr>& new_factors = {}, const Values& new_values = {},
                       const std::vector<FactorId>& factors_to_remove = {});
 
+  /// Moves every variable's linearization point to its estimate and relinearizes every factor
+  /// on them (iSAM2's force_relinearize): a Gauss-Newton step on the whole graph, costing about
+  /// a rebuild of the factor. Updates relinearize only the variables whose delta passes
+  /// `relinearize_threshold`, so they can rest short of the optimum: on small corrections, and
+  /// with robust kernels, whose weights are those of the last linearization (a down-weighted
+  /// loop closure then stays down-weighted). Repeated until the estimate stops moving, this
+  /// reaches the batch optimum. Throws what update() throws; the state is then unchanged.
+  UpdateResult relinearizeAll();
+
   /// The current estimate `theta ⊕ delta` of every variable.
   Values estimate() const;
   /// The current estimate of `key` as a T; throws KeyNotFound / TypeMismatch.
@@ -183,7 +192,7 @@ struct ReplayResult {
   double total_time_s = 0;        ///< sum of update times (s)
   std::vector<double> update_ms;  ///< time of each update (ms)
   double final_error = 0;         ///< objective at `values`
-  int settle_updates = 0;         ///< updates without new factors after the last vertex
+  int settle_updates = 0;         ///< relinearizeAll() steps after the last vertex
   bool settled = false;           ///< the estimate stopped moving within `max_settle_updates`
 };
 
@@ -200,9 +209,9 @@ using ReplayCallback = std::function<void(std::size_t vertices_done, std::size_t
 /// gets an empty update and goes in with the first factor on it, placed by the relative pose in
 /// `initial` to that update's vertex: the smoother rejects a variable without factors as
 /// indeterminant, where iSAM2 leaves it out of the linear system. After the last vertex, up to
-/// `max_settle_updates` updates without new factors follow, until no variable moves by more than
-/// 1e-12 in any tangent component (the iSAM2 benchmarks use none: the default 0). Throws what
-/// update() throws.
+/// `max_settle_updates` relinearizeAll() steps follow, until no variable moves by more than
+/// 1e-12 in any tangent component: they take the estimate to the batch optimum (the iSAM2
+/// benchmarks use none: the default 0). Throws what update() throws.
 ReplayResult replayIncrementally(const std::vector<FactorPtr>& factors, const Values& initial,
                                  const std::vector<FactorPtr>& anchor_factors,
                                  const IncrementalSmootherParams& params = {},
