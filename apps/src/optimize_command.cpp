@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <ostream>
 #include <string>
@@ -286,9 +287,24 @@ void writeJson(const std::string& path, const PoseGraphProblem& problem,
   });
 }
 
+/// Whether `a` and `b` name one regular file, existing or to be created (two outputs into one
+/// terminal or pipe are fine).
+bool sameRegularFile(const std::string& a, const std::string& b) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  if (fs::exists(a, error) && fs::exists(b, error)) {
+    return fs::equivalent(a, b, error) && fs::is_regular_file(a, error);
+  }
+  return fs::absolute(a, error).lexically_normal() == fs::absolute(b, error).lexically_normal();
+}
+
 void runOptimize(const OptimizeOptions& options) {
   for (const std::string& path : {options.output, options.json}) {
     if (!path.empty()) io::checkOutputPath(path);  // before the solve, not after it
+  }
+  if (!options.output.empty() && !options.json.empty() &&
+      sameRegularFile(options.output, options.json)) {
+    throw InvalidArgument("'" + options.json + "' is given for both --output and --json");
   }
   const PoseGraphProblem problem = loadProblem(options);
   const OptimizeReport report = optimize(problem, options);

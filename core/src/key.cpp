@@ -1,6 +1,13 @@
 #include "lcl/core/key.hpp"
 
+#include "lcl/core/exceptions.hpp"
+
 namespace lcl {
+
+std::uint64_t Key::throwIndexTooLarge(char symbol, std::uint64_t index) {
+  throw InvalidArgument("Key('" + std::string(1, symbol) + "', " + std::to_string(index) +
+                        "): the index does not fit in " + std::to_string(kIndexBits) + " bits");
+}
 
 std::string Key::toString() const {
   const char c = symbol();

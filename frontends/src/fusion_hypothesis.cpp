@@ -456,6 +456,7 @@ std::size_t Hypothesis::adoptEarlierPriors(const Hypothesis& previous, double ga
 }
 
 void Hypothesis::throwNoAnchor() const {
+  if (slam.empty()) throw Error("FusionPipeline: finish() before any frame was added");
   const AnchorParams& a = params.anchor;
   const std::string why = anchor_samples_taken < static_cast<std::size_t>(a.num_samples)
                               ? std::to_string(anchor_samples_taken) + " SCR samples (one every " +
@@ -469,7 +470,8 @@ void Hypothesis::throwNoAnchor() const {
                                     numberForMessage(a.rotation_tol_rad) + " rad";
   throw Error("FusionPipeline: no anchor for the world frame over " + std::to_string(slam.size()) +
               " frames: " + why +
-              "; try --anchor gt-first, or the anchor's sample settings in the config");
+              "; try the ground-truth first pose (AnchorMode::kGroundTruthFirst, lcl fuse "
+              "--anchor gt-first), or other anchor sample settings");
 }
 
 FusionResult Hypothesis::finish() {

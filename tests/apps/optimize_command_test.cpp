@@ -98,6 +98,14 @@ TEST(OptimizeCommand, AnOutputThatCannotBeWrittenFailsBeforeTheSolve) {
   const testing::CliRun empty = runLcl(dir, {"optimize", "--input", kPose3Example, "--json", ""});
   EXPECT_EQ(empty.exit_code, 2);
   EXPECT_NE(empty.err.find("--json: must be a path, got ''"), std::string::npos) << empty.err;
+  // One file for both outputs, however it is spelled.
+  const std::string both = dir.file("both.out");
+  const std::string spelled_otherwise = dir.file("./both.out");
+  const testing::CliRun twice = runLcl(
+      dir, {"optimize", "--input", kPose3Example, "--output", both, "--json", spelled_otherwise});
+  expectOneErrorLine(twice, "'" + spelled_otherwise + "' is given for both --output and --json");
+  EXPECT_TRUE(twice.out.empty()) << "solved first:\n" << twice.out;
+  EXPECT_FALSE(std::filesystem::exists(both));
 }
 
 struct SolverCase {

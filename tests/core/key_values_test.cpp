@@ -32,6 +32,16 @@ TEST(KeyTest, SymbolKeysPrintAsLetterAndIndex) {
   const std::uint64_t big = (std::uint64_t{1} << 56) - 1;
   EXPECT_EQ(X(big).index(), big);
   EXPECT_EQ(X(big).symbol(), 'x');
+  // One more would alias x0.
+  try {
+    (void)X(big + 1);
+    ADD_FAILURE() << "no exception";
+  } catch (const lcl::InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("Key('x', 72057594037927936): the index does not fit in 56 bits"),
+              std::string::npos)
+        << e.what();
+  }
+  static_assert(X(5).index() == 5, "symbol keys stay constexpr");
 }
 
 TEST(KeyTest, PlainKeysPrintAsTheirNumber) {

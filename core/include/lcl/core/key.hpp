@@ -19,10 +19,11 @@ class Key {
   constexpr Key() = default;
   /// A plain numeric key (symbol 0); g2o vertex ids map to these.
   constexpr explicit Key(std::uint64_t raw) : raw_(raw) {}
-  /// A symbol key such as ('x', 12). The index must fit in 56 bits.
+  /// A symbol key such as ('x', 12). Throws InvalidArgument if the index does not fit in 56
+  /// bits (it would alias another key).
   constexpr Key(char symbol, std::uint64_t index)
       : raw_((static_cast<std::uint64_t>(static_cast<unsigned char>(symbol)) << kIndexBits) |
-             (index & kIndexMask)) {}
+             (index <= kIndexMask ? index : throwIndexTooLarge(symbol, index))) {}
 
   constexpr std::uint64_t raw() const { return raw_; }
   constexpr char symbol() const { return static_cast<char>(raw_ >> kIndexBits); }
@@ -35,6 +36,8 @@ class Key {
   friend constexpr bool operator<(Key a, Key b) { return a.raw_ < b.raw_; }
 
  private:
+  [[noreturn]] static std::uint64_t throwIndexTooLarge(char symbol, std::uint64_t index);
+
   std::uint64_t raw_ = 0;
 };
 

@@ -34,7 +34,8 @@ namespace lcl::frontends {
 
 /// Noise of the SLAM relative motion, per frame, over the [omega; v] tangent. The defaults are
 /// those of SiMpLE's LiDAR odometry, the SLAM of the shared cases (docs/strategies.md): 0.0014 rad
-/// per axis, and 1.3-5.2 % of the step forward on KITTI 00-07 and DCC_01 (5 % taken).
+/// per axis measured (0.0015 taken), and 1.3-5.2 % of the step forward on KITTI 00-07 and
+/// DCC_01 (5 % taken).
 struct OdometryNoiseParams {
   double rotation_sigma_rad = 0.0015;
   /// Translation sigma per frame, a floor and a part proportional to the step's length
