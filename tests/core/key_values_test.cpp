@@ -37,7 +37,8 @@ TEST(KeyTest, SymbolKeysPrintAsLetterAndIndex) {
     (void)X(big + 1);
     ADD_FAILURE() << "no exception";
   } catch (const lcl::InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find("Key('x', 72057594037927936): the index does not fit in 56 bits"),
+    EXPECT_NE(std::string(e.what()).find(
+                  "Key('x', 72057594037927936): the index does not fit in 56 bits"),
               std::string::npos)
         << e.what();
   }
