@@ -76,6 +76,17 @@ io::Trajectory readGroundTruth(const FuseOptions& o, const io::Trajectory& slam)
                           std::to_string(slam.size()) +
                           ") to pair them by index; give their times with --gt-times");
   }
+  // SLAM times inside the span KITTI's own clock (0.1036 s per frame from 0) would give the
+  // ground truth, but not at its start: a run over a later part of the sequence, which index
+  // pairing would compare with the sequence's first poses.
+  constexpr double kKittiPeriodS = 0.1036;
+  const double kitti_span_s = kKittiPeriodS * static_cast<double>(gt.poses.size() - 1);
+  if (slam.front().t > 0.5 && slam.front().t <= kitti_span_s) {
+    throw InvalidArgument(o.gt + ": KITTI poses carry no times, and " + o.slam +
+                          " starts at t = " + numberForMessage(slam.front().t) +
+                          " s, inside the sequence rather than at its first pose: pairing by "
+                          "index would misplace every frame; give their times with --gt-times");
+  }
   std::fprintf(stderr,
                "lcl fuse: %s: KITTI poses without times: the first %zu paired with the SLAM "
                "frames by index (the SLAM run starting at the ground truth's first pose; "

@@ -177,6 +177,14 @@ TEST(FuseCommand, AKittiGroundTruthIsPairedByIndex) {
   const std::string short_gt = other.write("short.kitti", straightKitti(150));
   const FuseRun mismatch = fuse(other, slam, scr, {"--gt", short_gt});
   expectOneErrorLine(mismatch, short_gt, "--gt-times");
+
+  // SLAM stamped on the sequence's own clock but starting 10 s in: by index it would be
+  // compared with the first poses, so the ground truth's times are asked for.
+  const TempDir later;
+  const std::string late_slam = later.write("slam.tum", straightTum(10.4));
+  const std::string gt = later.write("gt.kitti", straightKitti(300));
+  expectOneErrorLine(fuse(later, late_slam, late_slam, {"--gt", gt}), gt,
+                     "starts at t = 10.4 s, inside the sequence rather than at its first pose");
 }
 
 TEST(FuseCommand, RelativeErrorsOfATrajectoryShorterThan100mAreNull) {
