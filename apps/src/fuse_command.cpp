@@ -29,6 +29,7 @@
 #include "lcl/io/loops.hpp"
 #include "lcl/io/output_files.hpp"
 #include "lcl/io/scr_poses.hpp"
+#include "lcl/io/sgloc.hpp"
 #include "lcl/io/trajectory.hpp"
 #include "trajectory_input.hpp"
 
@@ -40,9 +41,10 @@ using frontends::ScrMeasurement;
 
 struct FuseOptions {
   std::string slam, slam_times, scr, gt, gt_times, loops, config, out;
-  std::string strategy;  // empty: the config's
-  int interval = 0;      // 0: the config's
-  std::string anchor;    // empty: the config's
+  std::string sgloc_dir, sgloc_stats, sgloc_frames;  // --sgloc instead of --scr
+  std::string strategy;                              // empty: the config's
+  int interval = 0;                                  // 0: the config's
+  std::string anchor;                                // empty: the config's
   bool no_gate = false;
   double max_query_fraction = -1.0;  // < 0: the config's
   std::string body_extrinsic;        // empty: the SLAM and SCR bodies are one
@@ -97,6 +99,34 @@ io::Trajectory readGroundTruth(const FuseOptions& o, const io::Trajectory& slam)
   return gt.poses;
 }
 
+std::string sglocFile(const FuseOptions& o, const char* name) {
+  return (std::filesystem::path(o.sgloc_dir) / name).string();
+}
+
+/// The file the SCR poses come from, for messages.
+std::string scrSourceName(const FuseOptions& o) {
+  return o.sgloc_dir.empty() ? o.scr : sglocFile(o, "pred_t.txt");
+}
+
+/// The SCR poses: a pose file (--scr), or SGLoc's or LightLoc's test output as it is (--sgloc:
+/// pred_t.txt and pred_q.txt, the mean translation of --sgloc-stats added back, row k at the
+/// time of row k of --sgloc-frames, by default of --gt).
+std::vector<io::ScrObservation> readScr(const FuseOptions& o) {
+  if (o.sgloc_dir.empty()) return io::readScrPoses(o.scr);
+  const std::string frames_path = o.sgloc_frames.empty() ? o.gt : o.sgloc_frames;
+  const LoadedTrajectory frames = loadTrajectory(frames_path, "auto", "", "--sgloc-frames");
+  if (!frames.has_real_times) {
+    throw InvalidArgument(frames_path +
+                          ": KITTI poses carry no times, and the rows of --sgloc need them");
+  }
+  io::SglocFiles files;
+  files.pred_t_path = sglocFile(o, "pred_t.txt");
+  files.pred_q_path = sglocFile(o, "pred_q.txt");
+  files.pose_stats_path = o.sgloc_stats;
+  files.frame_times = io::timesOf(frames.poses);
+  return io::readSglocPredictions(files);
+}
+
 /// SCR stamped on another time base than the SLAM frames pairs only here and there, and then
 /// with the wrong frames: fewer than half of the frames inside the SCR time span have an SCR
 /// pose (not so when SCR runs at the LiDAR's rate or faster) and fewer than half of the SCR
@@ -120,10 +150,10 @@ void checkTimeBases(const FuseOptions& o, const FuseInputs& in,
     poses_near_a_frame += nearest <= o.scr_max_dt_s ? 1 : 0;
   }
   if (2 * frames_paired >= frames_inside || 2 * poses_near_a_frame >= poses_inside) return;
-  const std::string what = o.scr + ": only " + std::to_string(poses_near_a_frame) + " of the " +
-                           std::to_string(poses_inside) + " SCR poses within the time span of " +
-                           o.slam + " lie within " + numberForMessage(o.scr_max_dt_s) +
-                           " s of one of its frames";
+  const std::string what = scrSourceName(o) + ": only " + std::to_string(poses_near_a_frame) +
+                           " of the " + std::to_string(poses_inside) +
+                           " SCR poses within the time span of " + o.slam + " lie within " +
+                           numberForMessage(o.scr_max_dt_s) + " s of one of its frames";
   if (!slam_has_real_times) {
     throw InvalidArgument(what + ", whose KITTI poses are taken at i * 0.1 s: give their times " +
                           "with --slam-times");
@@ -144,11 +174,11 @@ FuseInputs readInputs(const FuseOptions& o) {
     T_bodySlam_bodyScr = io::parseBodyExtrinsic(o.body_extrinsic);
     in.slam = io::applyBodyExtrinsic(in.slam, *T_bodySlam_bodyScr);
   }
-  const std::vector<io::ScrObservation> scr = io::readScrPoses(o.scr);
+  const std::vector<io::ScrObservation> scr = readScr(o);
   in.scr_trajectory = io::toTrajectory(scr);
   io::AssociationParams association;
   association.max_time_difference_s = o.scr_max_dt_s;
-  in.scr_by_frame = frontends::scrByFrame(in.slam, scr, association, o.scr);
+  in.scr_by_frame = frontends::scrByFrame(in.slam, scr, association, scrSourceName(o));
   checkTimeBases(o, in, scr, slam.has_real_times);
   if (!slam.has_real_times) {
     std::fprintf(stderr,
@@ -162,7 +192,7 @@ FuseInputs readInputs(const FuseOptions& o) {
     std::fprintf(stderr,
                  "lcl fuse: %s: %zu timestamps repeat the one before; the first pose of each "
                  "time is the one paired\n",
-                 o.scr.c_str(), repeated);
+                 scrSourceName(o).c_str(), repeated);
   }
   if (!o.gt.empty()) {
     in.gt = readGroundTruth(o, in.slam);
@@ -390,7 +420,21 @@ void addFuseCommand(CLI::App& app) {
   cmd->add_option("--slam", options->slam, "SLAM trajectory (TUM/KITTI/NCLT), T_odom_body")
       ->required();
   cmd->add_option("--slam-times", options->slam_times, "times file of a KITTI --slam file");
-  cmd->add_option("--scr", options->scr, "SCR poses (TUM + optional fit columns)")->required();
+  CLI::Option* scr =
+      cmd->add_option("--scr", options->scr, "SCR poses (TUM + optional fit columns)");
+  CLI::Option* sgloc = cmd->add_option(
+      "--sgloc", options->sgloc_dir,
+      "instead of --scr: an SGLoc/LightLoc test output folder (pred_t.txt, pred_q.txt)");
+  scr->excludes(sgloc);
+  cmd->add_option("--sgloc-stats", options->sgloc_stats,
+                  "--sgloc: the pose stats file (NCLT_pose_stats.txt), whose first line, the "
+                  "mean translation, is added back")
+      ->needs(sgloc);
+  sgloc->needs("--sgloc-stats");
+  cmd->add_option("--sgloc-frames", options->sgloc_frames,
+                  "--sgloc: a trajectory whose row k's time is that of the rows k of pred_t and "
+                  "pred_q (default: --gt)")
+      ->needs(sgloc);
   cmd->add_option("--gt", options->gt, "ground truth, for metrics and --anchor gt-first");
   cmd->add_option("--gt-times", options->gt_times,
                   "times file of a KITTI --gt file (without it: paired by index)");
@@ -426,6 +470,12 @@ void addFuseCommand(CLI::App& app) {
       ->check(positiveFiniteNumber());
   cmd->add_option("--out", options->out, "output folder")->required()->check(nonEmptyPath());
   cmd->callback([options] {
+    if (options->scr.empty() && options->sgloc_dir.empty()) {
+      throw CLI::ValidationError("--scr", "the SCR poses are needed (--scr, or --sgloc)");
+    }
+    if (!options->sgloc_dir.empty() && options->sgloc_frames.empty() && options->gt.empty()) {
+      throw CLI::ValidationError("--sgloc", "needs the frames' times: --sgloc-frames or --gt");
+    }
     if (options->interval > 0 && !options->strategy.empty() && options->strategy != "interval") {
       throw CLI::ValidationError(
           "--interval", "applies to --strategy interval, not --strategy " + options->strategy);

@@ -71,11 +71,13 @@ struct FuseRun {
   std::string out_dir;
 };
 
+/// `lcl fuse` on `slam` and `scr` (none if empty) with `extra` options, into dir/out.
 FuseRun fuse(const TempDir& dir, const std::string& slam, const std::string& scr,
              std::vector<std::string> extra = {}) {
   FuseRun r;
   r.out_dir = dir.file("out");
-  std::vector<std::string> args = {"fuse", "--slam", slam, "--scr", scr, "--out", r.out_dir};
+  std::vector<std::string> args = {"fuse", "--slam", slam, "--out", r.out_dir};
+  if (!scr.empty()) args.insert(args.end(), {"--scr", scr});
   args.insert(args.end(), extra.begin(), extra.end());
   r.run = runLcl(dir, args);
   return r;
@@ -373,6 +375,48 @@ TEST(FuseCommand, ContradictoryOptionsAreUsageErrors) {
   EXPECT_TRUE(isEmptyOrAbsent(no_gt.out_dir));
   const FuseRun interval = fuse(dir, slam, slam, {"--strategy", "interval", "--interval", "50"});
   EXPECT_EQ(interval.run.exit_code, 0) << interval.run.err;
+}
+
+// SGLoc's and LightLoc's test output, read as it is: no times (row k is frame k of
+// --sgloc-frames, by default of --gt), the training-set mean translation subtracted, quaternions
+// scalar first.
+TEST(FuseCommand, ReadsSglocOutputsAsTheyAre) {
+  const TempDir dir;
+  std::ostringstream poses, pred_t, pred_q;
+  for (int i = 0; i < 200; ++i) {
+    poses << 0.1 * i << ' ' << i << " 5 1 0 0 0.6 0.8\n";
+    pred_t << i - 100 << " 0 0\n";
+    pred_q << "0.8 0 0 0.6\n";
+  }
+  const std::string slam = dir.write("slam.tum", poses.str());
+  std::filesystem::create_directory(dir.file("pred"));
+  dir.write("pred/pred_t.txt", pred_t.str());
+  dir.write("pred/pred_q.txt", pred_q.str());
+  const std::string stats = dir.write("stats.txt", "100 5 1\n10 10 10\n");
+  for (const char* frames : {"--gt", "--sgloc-frames"}) {
+    const FuseRun r =
+        fuse(dir, slam, "", {"--sgloc", dir.file("pred"), "--sgloc-stats", stats, frames, slam});
+    ASSERT_EQ(r.run.exit_code, 0) << r.run.err;
+    if (std::string(frames) == "--gt") {
+      const std::string metrics = io::testing::readText(r.out_dir + "/metrics.json");
+      EXPECT_LT(metricOf(metrics, "scr", "ate_m"), 1e-9);
+      EXPECT_LT(metricOf(metrics, "scr", "are_deg"), 1e-6);
+      EXPECT_LT(metricOf(metrics, "fused", "ate_m"), 1e-3);
+    }
+  }
+  std::filesystem::remove_all(dir.file("out"));
+  const std::string bad_q = dir.write("pred/pred_q.txt", withLine(pred_q.str(), 7, "0.8 0 0.6"));
+  expectOneErrorLine(
+      fuse(dir, slam, "", {"--sgloc", dir.file("pred"), "--sgloc-stats", stats, "--gt", slam}),
+      bad_q + ":7", "");
+  const FuseRun without_times =
+      fuse(dir, slam, "", {"--sgloc", dir.file("pred"), "--sgloc-stats", stats});
+  EXPECT_EQ(without_times.run.exit_code, 2);
+  EXPECT_NE(without_times.run.err.find("--sgloc: needs the frames' times"), std::string::npos)
+      << without_times.run.err;
+  const FuseRun both = fuse(dir, slam, slam, {"--sgloc", dir.file("pred"), "--sgloc-stats", stats});
+  EXPECT_EQ(both.run.exit_code, 2);
+  EXPECT_NE(both.run.err.find("--scr excludes --sgloc"), std::string::npos) << both.run.err;
 }
 
 // SCR on part of the run, and SCR timestamps given twice: both said, the run goes on.
