@@ -3,6 +3,7 @@ lcl_add_module(io
     src/atomic_file.cpp
     src/g2o_information.cpp
     src/output_files.cpp
+    src/interrupt_cleanup.cpp
     src/g2o_reader.cpp
     src/g2o_writer.cpp
     src/association.cpp

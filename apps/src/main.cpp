@@ -6,8 +6,10 @@
 #include <string>
 
 #include "commands.hpp"
+#include "lcl/io/interrupt_cleanup.hpp"
 
 int main(int argc, char** argv) {
+  lcl::io::removeTemporaryFilesOnSignal();  // Ctrl-C leaves no half-written output behind
   CLI::App app{"lcl: loosely coupled LiDAR localization (SLAM + scene coordinate regression)"};
   app.require_subcommand(1);
   lcl::apps::addOptimizeCommand(app);

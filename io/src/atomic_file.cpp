@@ -12,14 +12,17 @@
 #include <system_error>
 
 #include "lcl/core/exceptions.hpp"
+#include "lcl/io/interrupt_cleanup.hpp"
 
 namespace lcl::io {
 namespace {
 
 // Removes the temporary file unless released: the cleanup for every early exit.
+/// Removes the temporary file unless released: at scope exit, and on a signal
+/// (removeTemporaryFilesOnSignal).
 class TemporaryFileGuard {
  public:
-  explicit TemporaryFileGuard(std::string path) : path_(std::move(path)) {}
+  explicit TemporaryFileGuard(std::string path) : path_(std::move(path)), on_signal_(path_) {}
   ~TemporaryFileGuard() {
     if (!released_) std::remove(path_.c_str());
   }
@@ -29,6 +32,7 @@ class TemporaryFileGuard {
 
  private:
   std::string path_;
+  internal::RemovedOnSignal on_signal_;
   bool released_ = false;
 };
 

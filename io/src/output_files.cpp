@@ -11,6 +11,7 @@
 
 #include "lcl/core/exceptions.hpp"
 #include "lcl/io/atomic_file.hpp"
+#include "signals_held.hpp"
 
 namespace lcl::io {
 namespace fs = std::filesystem;
@@ -68,12 +69,14 @@ std::string OutputFiles::stage(const std::string& requested) {
   entry.target = target;
   if (resolved.stream) {
     entry.private_dir = privateDirectory(requested);
+    removed_on_signal_.emplace_back(entry.private_dir, true);
     // Named as requested: a writer that picks the format by extension sees the one asked for.
     entry.staged = (fs::path(entry.private_dir) / fs::path(requested).filename()).string();
   } else {
     entry.staged = besideWithPrefix(target, ".lcl-staged-");
     entry.backup = besideWithPrefix(target, ".lcl-previous-");
   }
+  removed_on_signal_.emplace_back(entry.staged);
   entries_.push_back(entry);
   return entry.staged;
 }
@@ -117,7 +120,8 @@ void OutputFiles::commit() {
     });
   }
   // Each file target is moved aside, then the staged file onto it; a failure undoes the moves
-  // made.
+  // made. A signal waits until they are done or undone (removeTemporaryFilesOnSignal).
+  const internal::SignalsHeld held;
   std::vector<bool> had_previous(entries_.size(), false);
   std::size_t done = 0;
   // Returns what it could not put back, for the error message (nothing is lost: a previous
@@ -155,6 +159,7 @@ void OutputFiles::commit() {
     if (had_previous[k]) std::remove(entries_[k].backup.c_str());
   }
   removeStaged();  // the stream targets' staged copies (the others were moved)
+  removed_on_signal_.clear();
 }
 
 void prepareOutputDirectory(const std::string& path) {

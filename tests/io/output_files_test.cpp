@@ -2,12 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
 #include "lcl/core/exceptions.hpp"
 #include "lcl/io/atomic_file.hpp"
+#include "lcl/io/interrupt_cleanup.hpp"
 #include "special_files.hpp"
 #include "temp_dir.hpp"
 
@@ -139,6 +141,33 @@ TEST(OutputFiles, WithoutCommitTheStagedFilesAreRemoved) {
   }
   EXPECT_EQ(readText(a), "old a\n");
   EXPECT_EQ(entryCount(dir.file("")), 1u);
+}
+
+// Ctrl-C while the outputs are written (lcl installs the handler at start): the staged file and
+// its .tmp go, the previous output stays, and the process ends by the signal.
+TEST(OutputFiles, AnInterruptWhileWritingLeavesThePreviousOutputsAlone) {
+  const TempDir dir;
+  const std::string a = dir.write("a.txt", "old a\n");
+  const std::string b = dir.file("b.txt");
+  const std::string stream_target = "/dev/stdout";
+  EXPECT_EXIT(
+      {
+        removeTemporaryFilesOnSignal();
+        OutputFiles out;
+        out.write(b, [](const std::string& path) { writeText(path, "all of b\n"); });
+        out.write(stream_target, [](const std::string& path) { writeText(path, "to stdout\n"); });
+        out.write(a, [](const std::string& path) {
+          writeFileAtomically(path, [](std::ostream& os) {
+            os << "half of a" << std::flush;
+            std::raise(SIGINT);
+          });
+        });
+        out.commit();
+      },
+      ::testing::KilledBySignal(SIGINT), "");
+  EXPECT_EQ(readText(a), "old a\n");
+  EXPECT_FALSE(fs::exists(b));
+  EXPECT_EQ(entryCount(dir.file("")), 1u) << "staged files left behind";
 }
 
 TEST(OutputFiles, ASymbolicLinkTargetStaysAndTheFileItPointsToIsReplaced) {

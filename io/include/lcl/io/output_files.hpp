@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include "lcl/io/interrupt_cleanup.hpp"
+
 namespace lcl::io {
 
 class OutputFiles {
@@ -51,6 +53,7 @@ class OutputFiles {
   };
   void removeStaged();
   std::vector<Entry> entries_;
+  std::vector<internal::RemovedOnSignal> removed_on_signal_;  // the staged files and dirs
   bool committed_ = false;
 };
 
