@@ -283,7 +283,8 @@ void addSynthCommand(CLI::App& app) {
   CLI::App* command =
       app.add_subcommand("synth", "Make a fusion case (gt, slam, scr) from a ground truth");
   command->add_option("--gt", options->gt, "ground-truth trajectory")->required();
-  command->add_option("--gt-format", options->gt_format, "auto, tum, kitti, nclt or helipr");
+  command->add_option("--gt-format", options->gt_format, "auto, tum, kitti, nclt or helipr")
+      ->check(CLI::IsMember({"auto", "tum", "kitti", "nclt", "helipr"}));
   command->add_option("--times", options->times, "KITTI times file (for --gt and --odometry)");
   command->add_option("--odometry", options->odometry,
                       "real odometry of the same run (same frames); default: synthetic drift");

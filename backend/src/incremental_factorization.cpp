@@ -167,7 +167,9 @@ void IncrementalSmoother::State::throwIndeterminant(int j) const {
   throw IndeterminantSystem("IncrementalSmoother: indeterminant linear system: variable " +
                             nodes[j].key.toString() +
                             " (or the whole graph, a gauge freedom) is not constrained; "
-                            "did you forget a prior?");
+                            "did you forget a prior? (Or the system is numerically singular at "
+                            "these values: a prior or measurement very far from them, e.g. 1e6 "
+                            "m; start closer.)");
 }
 
 namespace {

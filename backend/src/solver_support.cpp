@@ -26,7 +26,9 @@ void throwIndeterminant(const NormalEquations& system, int column) {
   const VariableSlot& slot = system.variableOfColumn(column);
   throw IndeterminantSystem("indeterminant linear system: variable " + slot.key.toString() +
                             " (tangent component " + std::to_string(column - slot.offset) +
-                            ") is not constrained; did you forget a prior?");
+                            ") is not constrained; did you forget a prior? (Or the system is "
+                            "numerically singular at these values: a prior or measurement "
+                            "very far from them, e.g. 1e6 m; start closer.)");
 }
 
 bool startSolve(const FactorGraph& graph, const Values& initial, const NormalEquations& system,

@@ -164,6 +164,21 @@ TEST(BatchSolvers, AJacobianOfTheWrongShapeThrowsNamingTheFactorKeys) {
   expectEveryBatchSolverThrows<InvalidArgument>(p, "x3) is 6x7, expected 6x6");
 }
 
+// A prior 1e6 m from the initial values makes the SE3 logarithm's Jacobian so ill-conditioned
+// that the factorization fails although the graph is constrained: the message says so too.
+TEST(BatchSolvers, APriorFarFromTheInitialValuesIsNamedAsAPossibleCause) {
+  TestProblem p;
+  const NoiseModel odometry = NoiseModel::Isotropic(6, 0.1);
+  for (int k = 0; k < 20; ++k) {
+    p.initial.insert(X(k), SE3());
+    if (k > 0)
+      p.graph.emplace<BetweenFactor>(X(k - 1), X(k), SE3(SO3(), Vector3(1, 0, 0)), odometry);
+  }
+  p.graph.emplace<PriorFactor>(X(0), SE3(SO3(), Vector3(3e5, 1e6, 50)),
+                               NoiseModel::Isotropic(6, 1.0));
+  expectEveryBatchSolverThrows<IndeterminantSystem>(p, "start closer");
+}
+
 TEST(BatchSolvers, AnIterationBudgetIsReportedAsTheIterationsMade) {
   const TestProblem p = noisyLoop(6, 0.2);
   for (int budget : {1, 2, 3}) {
