@@ -17,7 +17,6 @@
 namespace lcl::io {
 namespace {
 
-// Removes the temporary file unless released: the cleanup for every early exit.
 /// Removes the temporary file unless released: at scope exit, and on a signal
 /// (removeTemporaryFilesOnSignal).
 class TemporaryFileGuard {

@@ -26,15 +26,12 @@ struct Slot {
 std::array<Slot, 64> g_slots;
 
 extern "C" void removeAndReraise(int signal_number) {
+  // Only async-signal-safe calls here. Files first, then the directories holding them.
   for (Slot& slot : g_slots) {
-    if (slot.state.load(std::memory_order_acquire) != Slot::kArmed) continue;
-    if (slot.directory) {
-      ::rmdir(slot.path);
-    } else {
+    if (slot.state.load(std::memory_order_acquire) == Slot::kArmed && !slot.directory) {
       ::unlink(slot.path);
     }
   }
-  // Files first, then the directories holding them: a second pass for the directories.
   for (Slot& slot : g_slots) {
     if (slot.state.load(std::memory_order_acquire) == Slot::kArmed && slot.directory) {
       ::rmdir(slot.path);
