@@ -113,11 +113,14 @@ std::string scrSourceName(const FuseOptions& o) {
 /// time of row k of --sgloc-frames, by default of --gt).
 std::vector<io::ScrObservation> readScr(const FuseOptions& o) {
   if (o.sgloc_dir.empty()) return io::readScrPoses(o.scr);
-  const std::string frames_path = o.sgloc_frames.empty() ? o.gt : o.sgloc_frames;
-  const LoadedTrajectory frames = loadTrajectory(frames_path, "auto", "", "--sgloc-frames");
+  const bool from_gt = o.sgloc_frames.empty();
+  const std::string frames_path = from_gt ? o.gt : o.sgloc_frames;
+  const LoadedTrajectory frames =
+      from_gt ? loadTrajectory(o.gt, "auto", o.gt_times, "--gt-times")
+              : loadTrajectory(o.sgloc_frames, "auto", "", "--sgloc-frames");
   if (!frames.has_real_times) {
-    throw InvalidArgument(frames_path +
-                          ": KITTI poses carry no times, and the rows of --sgloc need them");
+    throw InvalidArgument(frames_path + ": KITTI poses carry no times, and the rows of --sgloc " +
+                          "need them" + (from_gt ? " (--gt-times gives them)" : ""));
   }
   io::SglocFiles files;
   files.pred_t_path = sglocFile(o, "pred_t.txt");

@@ -275,7 +275,8 @@ void writeJson(const std::string& path, const PoseGraphProblem& problem,
                    {"update_ms_p50", jsonNumber(eval::percentile(report.update_ms, 0.5))},
                    {"update_ms_p99", jsonNumber(eval::percentile(report.update_ms, 0.99))},
                    {"update_ms_max", jsonNumber(eval::percentile(report.update_ms, 1.0))},
-                   {"settle_steps", std::to_string(report.settle_steps)}});
+                   {"settle_steps", std::to_string(report.settle_steps)},
+                   {"settled", report.settled ? "true" : "false"}});
   }
   io::writeFileAtomically(path, [&](std::ostream& out) {
     out << "{\n";
@@ -287,23 +288,25 @@ void writeJson(const std::string& path, const PoseGraphProblem& problem,
   });
 }
 
-/// Whether `a` and `b` name one regular file, existing or to be created (two outputs into one
-/// terminal or pipe are fine).
-bool sameRegularFile(const std::string& a, const std::string& b) {
+/// Whether `a` and `b` name one file, existing or to be created, symbolic links followed (two
+/// outputs into one terminal, pipe or open descriptor are fine).
+bool sameFile(const std::string& a, const std::string& b) {
+  const io::OutputTarget target_a = io::resolveOutputTarget(a);
+  const io::OutputTarget target_b = io::resolveOutputTarget(b);
+  if (target_a.stream || target_b.stream) return false;
   namespace fs = std::filesystem;
   std::error_code error;
-  if (fs::exists(a, error) && fs::exists(b, error)) {
-    return fs::equivalent(a, b, error) && fs::is_regular_file(a, error);
-  }
-  return fs::absolute(a, error).lexically_normal() == fs::absolute(b, error).lexically_normal();
+  auto normal = [&](const std::string& path) {
+    return fs::weakly_canonical(fs::absolute(path, error), error).lexically_normal();
+  };
+  return normal(target_a.path) == normal(target_b.path);
 }
 
 void runOptimize(const OptimizeOptions& options) {
   for (const std::string& path : {options.output, options.json}) {
     if (!path.empty()) io::checkOutputPath(path);  // before the solve, not after it
   }
-  if (!options.output.empty() && !options.json.empty() &&
-      sameRegularFile(options.output, options.json)) {
+  if (!options.output.empty() && !options.json.empty() && sameFile(options.output, options.json)) {
     throw InvalidArgument("'" + options.json + "' is given for both --output and --json");
   }
   const PoseGraphProblem problem = loadProblem(options);

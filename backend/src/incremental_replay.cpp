@@ -96,12 +96,17 @@ ReplayResult replayIncrementally(const std::vector<FactorPtr>& factors, const Va
     const Values before = smoother.estimate();
     result.total_time_s += smoother.relinearizeAll().time_s;
     const Values after = smoother.estimate();
-    double change = 0.0;
+    // Rounding moves a coordinate by about 1e-16 of its size: stopped moving means within
+    // 1e-12 of the largest translation (a map 1 km across settles as one of 1 m).
+    double change = 0.0, scale = 1.0;
     for (Key key : keys) {
       const VectorX step = localCoordinates(before.valueAt(key), after.valueAt(key));
       change = std::max(change, step.cwiseAbs().maxCoeff());
+      if (const SE3* pose = std::get_if<SE3>(&after.valueAt(key))) {
+        scale = std::max(scale, pose->translation().cwiseAbs().maxCoeff());
+      }
     }
-    result.settled = change < 1e-12;
+    result.settled = change < 1e-12 * scale;
   }
   result.values = smoother.estimate();
   result.final_error = smoother.error();

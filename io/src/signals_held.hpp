@@ -5,8 +5,9 @@
 
 namespace lcl::io::internal {
 
-/// Holds SIGINT, SIGTERM and SIGHUP back in this thread while alive; one that arrives
-/// meanwhile is delivered at its end.
+/// Holds SIGINT, SIGTERM, SIGHUP and SIGPIPE back while alive: blocked in this thread, and
+/// deferred by the handler when another thread receives one. A signal that arrived meanwhile
+/// is delivered at its end.
 class SignalsHeld {
  public:
   SignalsHeld();

@@ -404,6 +404,19 @@ TEST(FuseCommand, ReadsSglocOutputsAsTheyAre) {
       EXPECT_LT(metricOf(metrics, "fused", "ate_m"), 1e-3);
     }
   }
+  // A KITTI ground truth gives the rows' times through --gt-times.
+  std::ostringstream kitti, times;
+  for (int i = 0; i < 200; ++i) {
+    kitti << "0.28 -0.96 0 " << i << " 0.96 0.28 0 5 0 0 1 1\n";
+    times << 0.1 * i << '\n';
+  }
+  const std::string gt_kitti = dir.write("gt.kitti", kitti.str());
+  const FuseRun kitti_gt = fuse(dir, slam, "",
+                                {"--sgloc", dir.file("pred"), "--sgloc-stats", stats, "--gt",
+                                 gt_kitti, "--gt-times", dir.write("times.txt", times.str())});
+  ASSERT_EQ(kitti_gt.run.exit_code, 0) << kitti_gt.run.err;
+  EXPECT_LT(metricOf(io::testing::readText(kitti_gt.out_dir + "/metrics.json"), "scr", "ate_m"),
+            1e-9);
   std::filesystem::remove_all(dir.file("out"));
   const std::string bad_q = dir.write("pred/pred_q.txt", withLine(pred_q.str(), 7, "0.8 0 0.6"));
   expectOneErrorLine(

@@ -106,6 +106,12 @@ TEST(OptimizeCommand, AnOutputThatCannotBeWrittenFailsBeforeTheSolve) {
   expectOneErrorLine(twice, "'" + spelled_otherwise + "' is given for both --output and --json");
   EXPECT_TRUE(twice.out.empty()) << "solved first:\n" << twice.out;
   EXPECT_FALSE(std::filesystem::exists(both));
+  // Both into standard output is fine: one after the other.
+  const testing::CliRun to_stdout = runLcl(dir, {"optimize", "--input", kPose3Example, "--output",
+                                                 "/dev/stdout", "--json", "/dev/stdout"});
+  EXPECT_EQ(to_stdout.exit_code, 0) << to_stdout.err;
+  EXPECT_NE(to_stdout.out.find("VERTEX_SE3:QUAT"), std::string::npos) << to_stdout.out;
+  EXPECT_NE(to_stdout.out.find("\"final_error\""), std::string::npos) << to_stdout.out;
 }
 
 struct SolverCase {

@@ -373,6 +373,16 @@ TEST(IncrementalSmoother, SettleStepsTakeTheReplayToTheBatchOptimum) {
   EXPECT_TRUE(settled.settled);
   EXPECT_GE(settled.settle_updates, 1);
   EXPECT_NEAR(settled.final_error, optimum, 1e-9 * optimum);
+
+  // The same graph 100 km away settles too (the test is relative to the coordinates' size).
+  const SE3 far(SO3(), Vector3(1e5, -2e5, 30));
+  Values shifted;
+  for (Key key : g.initial.keys()) shifted.insert(key, far * g.initial.at<SE3>(key));
+  const std::vector<FactorPtr> anchor = {std::make_shared<PriorFactor>(
+      Key(0), far * testing::circlePose(0, 100), NoiseModel::Isotropic(6, 1e-3))};
+  const ReplayResult away = replayIncrementally(g.factors, shifted, anchor, {}, 20);
+  EXPECT_TRUE(away.settled) << away.settle_updates << " steps";
+  EXPECT_NEAR(away.final_error, optimum, 1e-6 * optimum);
 }
 
 TEST(IncrementalSmoother, ReplayPlacesAVertexWithOnlyLaterNeighbours) {

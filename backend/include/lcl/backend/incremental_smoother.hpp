@@ -210,8 +210,9 @@ using ReplayCallback = std::function<void(std::size_t vertices_done, std::size_t
 /// `initial` to that update's vertex: the smoother rejects a variable without factors as
 /// indeterminant, where iSAM2 leaves it out of the linear system. After the last vertex, up to
 /// `max_settle_updates` relinearizeAll() steps follow, until no variable moves by more than
-/// 1e-12 in any tangent component: they take the estimate to the batch optimum (the iSAM2
-/// benchmarks use none: the default 0). Throws what update() throws.
+/// 1e-12 in any tangent component (times the largest translation coordinate, when that is over
+/// 1 m): they take the estimate to the batch optimum (the iSAM2 benchmarks use none: the
+/// default 0). Throws what update() throws.
 ReplayResult replayIncrementally(const std::vector<FactorPtr>& factors, const Values& initial,
                                  const std::vector<FactorPtr>& anchor_factors,
                                  const IncrementalSmootherParams& params = {},

@@ -2,11 +2,12 @@
 /// @file interrupt_cleanup.hpp
 /// Files lcl is writing (the `.tmp` of writeFileAtomically, the staged files of OutputFiles)
 /// are removed when the process ends normally or by an exception. removeTemporaryFilesOnSignal()
-/// extends that to SIGINT, SIGTERM and SIGHUP: their handler removes the files being written,
-/// then ends the process by the signal as its default action would. The commit of OutputFiles
-/// holds these signals back until its renames are done, so that the outputs are either all the
-/// previous ones or all the new ones. A library does not take over signals by itself: the
-/// `lcl` tool calls this at start, an application may.
+/// extends that to SIGINT, SIGTERM, SIGHUP and SIGPIPE (a closed output pipe): their handler
+/// removes the files being written, then ends the process by the signal as its default action
+/// would. The commit of OutputFiles
+/// holds these signals back until its renames are done (in every thread), so that the outputs
+/// are either all the previous ones or all the new ones. A library does not take over signals by
+/// itself: the `lcl` tool calls this at start, an application may.
 
 #include <string>
 
