@@ -112,24 +112,9 @@ class ValueManifold final : public ceres::Manifold {
   int tangent_;
 };
 
-/// Ceres loss for an lcl kernel on the squared whitened norm.
-class KernelLoss final : public ceres::LossFunction {
- public:
-  explicit KernelLoss(RobustKernelPtr kernel) : kernel_(std::move(kernel)) {}
-  void Evaluate(double s, double rho[3]) const override {
-    const double d = std::sqrt(s);
-    rho[0] = 2.0 * kernel_->loss(d);
-    rho[1] = kernel_->weight(d);
-    rho[2] = 0.0;
-  }
-
- private:
-  RobustKernelPtr kernel_;
-};
-
-/// The first exception a factor threw during the solve. It must not unwind through Ceres (with
-/// num_threads > 1 that ends the process): Evaluate() reports a failed evaluation instead, the
-/// solve is aborted after the iteration, and the caller gets the exception.
+/// The first exception a factor or its kernel threw during the solve. It must not unwind through
+/// Ceres (with num_threads > 1 that ends the process): Evaluate() reports a failed evaluation
+/// instead, the solve is aborted after the iteration, and the caller gets the exception.
 class FactorFailure final : public ceres::IterationCallback {
  public:
   void record() {
@@ -148,6 +133,30 @@ class FactorFailure final : public ceres::IterationCallback {
   std::mutex mutex_;
   std::exception_ptr first_;
   std::atomic<bool> failed_{false};
+};
+
+/// Ceres loss for an lcl kernel on the squared whitened norm. A kernel that throws counts as
+/// Gaussian for that evaluation and its exception goes to `failure`.
+class KernelLoss final : public ceres::LossFunction {
+ public:
+  KernelLoss(RobustKernelPtr kernel, FactorFailure& failure)
+      : kernel_(std::move(kernel)), failure_(failure) {}
+  void Evaluate(double s, double rho[3]) const override {
+    try {
+      const double d = std::sqrt(s);
+      rho[0] = 2.0 * kernel_->loss(d);
+      rho[1] = kernel_->weight(d);
+    } catch (...) {
+      failure_.record();
+      rho[0] = s;
+      rho[1] = 1.0;
+    }
+    rho[2] = 0.0;
+  }
+
+ private:
+  RobustKernelPtr kernel_;
+  FactorFailure& failure_;
 };
 
 /// Residual and Jacobians of one lcl factor. A NoiseModelFactor reports its whitened residual
@@ -291,7 +300,7 @@ OptimizationResult optimizeCeres(const FactorGraph& graph, const Values& initial
     const auto* noise_factor = dynamic_cast<const NoiseModelFactor*>(factor.get());
     ceres::LossFunction* loss = nullptr;
     if (noise_factor && noise_factor->noiseModel().isRobust()) {
-      loss = new KernelLoss(noise_factor->noiseModel().kernel());
+      loss = new KernelLoss(noise_factor->noiseModel().kernel(), failure);
     }
     problem.AddResidualBlock(new FactorCost(factor, initial, failure), loss, blocks);
   }

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 
 #include <limits>
@@ -376,6 +377,43 @@ TEST(BatchSolvers, AnExceptionOfAFactorReachesTheCaller) {
     EXPECT_THROW(solve(kind, p.graph, p.initial), std::domain_error) << nameOf(kind);
   }
   for (int threads : {1, 2, 4}) {
+    CeresParams params;
+    params.num_threads = threads;
+    EXPECT_THROW(optimizeCeres(p.graph, p.initial, params), std::domain_error) << threads;
+  }
+}
+
+/// Huber that throws from its `throw_from`-th evaluation on (a user kernel calling a library).
+class KernelThatThrowsLater final : public RobustKernel {
+ public:
+  explicit KernelThatThrowsLater(int throw_from) : throw_from_(throw_from) {}
+  double loss(double d) const override {
+    count();
+    return huber_.loss(d);
+  }
+  double weight(double d) const override {
+    count();
+    return huber_.weight(d);
+  }
+  std::string name() const override { return "throws later"; }
+
+ private:
+  void count() const {
+    if (calls_.fetch_add(1) >= throw_from_) throw std::domain_error("kernel");
+  }
+  HuberKernel huber_;
+  int throw_from_;
+  mutable std::atomic<int> calls_{0};
+};
+
+TEST(BatchSolvers, AnExceptionOfARobustKernelInsideCeresReachesTheCaller) {
+  for (int threads : {1, 2, 4}) {
+    TestProblem p = noisyLoop(200, 0.2);
+    const auto kernel = std::make_shared<KernelThatThrowsLater>(2000);
+    for (int k = 1; k < 200; k += 2) {
+      p.graph.emplace<PriorFactor>(X(k), p.initial.at<SE3>(X(k)),
+                                   NoiseModel::Isotropic(6, 0.5).withKernel(kernel));
+    }
     CeresParams params;
     params.num_threads = threads;
     EXPECT_THROW(optimizeCeres(p.graph, p.initial, params), std::domain_error) << threads;
