@@ -13,7 +13,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <memory>
 #include <ostream>
 #include <string>
@@ -288,25 +287,12 @@ void writeJson(const std::string& path, const PoseGraphProblem& problem,
   });
 }
 
-/// Whether `a` and `b` name one file, existing or to be created, symbolic links followed (two
-/// outputs into one terminal, pipe or open descriptor are fine).
-bool sameFile(const std::string& a, const std::string& b) {
-  const io::OutputTarget target_a = io::resolveOutputTarget(a);
-  const io::OutputTarget target_b = io::resolveOutputTarget(b);
-  if (target_a.stream || target_b.stream) return false;
-  namespace fs = std::filesystem;
-  std::error_code error;
-  auto normal = [&](const std::string& path) {
-    return fs::weakly_canonical(fs::absolute(path, error), error).lexically_normal();
-  };
-  return normal(target_a.path) == normal(target_b.path);
-}
-
 void runOptimize(const OptimizeOptions& options) {
   for (const std::string& path : {options.output, options.json}) {
     if (!path.empty()) io::checkOutputPath(path);  // before the solve, not after it
   }
-  if (!options.output.empty() && !options.json.empty() && sameFile(options.output, options.json)) {
+  if (!options.output.empty() && !options.json.empty() &&
+      io::sameOutputFile(options.output, options.json)) {
     throw InvalidArgument("'" + options.json + "' is given for both --output and --json");
   }
   const PoseGraphProblem problem = loadProblem(options);

@@ -105,6 +105,24 @@ OutputTarget resolveOutputTarget(const std::string& path) {
   return {current.string(), false};
 }
 
+bool sameOutputFile(const std::string& a, const std::string& b) {
+  namespace fs = std::filesystem;
+  const OutputTarget target_a = resolveOutputTarget(a);
+  const OutputTarget target_b = resolveOutputTarget(b);
+  if (target_a.stream || target_b.stream) return false;
+  if (target_a.path == target_b.path) return true;
+  // absolute() first: weakly_canonical leaves a relative path that does not exist relative,
+  // and "x" and "./x" would then differ.
+  auto comparable = [](const std::string& path) {
+    std::error_code error;
+    fs::path absolute = fs::absolute(path, error);
+    if (error) return fs::path(path).lexically_normal();
+    fs::path canonical = fs::weakly_canonical(absolute, error);
+    return (error ? absolute : canonical).lexically_normal();
+  };
+  return comparable(target_a.path) == comparable(target_b.path);
+}
+
 void checkOutputPath(const std::string& path) {
   namespace fs = std::filesystem;
   const OutputTarget resolved = resolveOutputTarget(path);

@@ -52,17 +52,9 @@ OutputFiles::~OutputFiles() {
 std::string OutputFiles::stage(const std::string& requested) {
   const OutputTarget resolved = resolveOutputTarget(requested);
   const std::string& target = resolved.path;
-  if (!resolved.stream) {  // two outputs into one terminal or pipe are fine, into one file not
-    std::error_code error;
-    const fs::path canonical = fs::weakly_canonical(target, error);
-    for (const Entry& other : entries_) {
-      std::error_code other_error;
-      if (other.private_dir.empty() &&
-          (other.target == target ||
-           (!error && fs::weakly_canonical(other.target, other_error) == canonical &&
-            !other_error))) {
-        throw Error("'" + requested + "' is given for two outputs");
-      }
+  for (const Entry& other : entries_) {
+    if (sameOutputFile(other.target, target)) {
+      throw Error("'" + requested + "' is given for two outputs");
     }
   }
   Entry entry;

@@ -130,6 +130,25 @@ TEST(OutputFiles, OneTargetGivenForTwoOutputsIsAnErrorBeforeAnyWrite) {
   EXPECT_EQ(readText(a), "old\n");
 }
 
+// Relative names the way a user types them into a shell: "r.json" and "./r.json" (neither
+// exists yet, so only an absolute comparison sees that they are one file), and a symbolic link.
+TEST(OutputFiles, OneTargetSpelledRelativelyTwiceIsAnError) {
+  const TempDir dir;
+  const fs::path previous = fs::current_path();
+  fs::current_path(dir.file(""));
+  fs::create_symlink("r.json", "link.json");
+  OutputFiles out;
+  EXPECT_NO_THROW(out.stage("r.json"));
+  EXPECT_THROW(out.stage("./r.json"), Error);
+  EXPECT_THROW(out.stage("sub/../r.json"), Error);
+  EXPECT_THROW(out.stage("link.json"), Error);
+  EXPECT_NO_THROW(out.stage("r2.json"));
+  fs::current_path(previous);
+  EXPECT_TRUE(sameOutputFile(dir.file("r.json"), dir.file("./r.json")));
+  EXPECT_FALSE(sameOutputFile(dir.file("r.json"), dir.file("r2.json")));
+  EXPECT_FALSE(sameOutputFile("/dev/stdout", "/dev/stdout"));  // written one after the other
+}
+
 TEST(OutputFiles, WithoutCommitTheStagedFilesAreRemoved) {
   const TempDir dir;
   const std::string a = dir.write("a.txt", "old a\n");

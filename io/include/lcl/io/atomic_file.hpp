@@ -28,6 +28,11 @@ struct OutputTarget {
 };
 OutputTarget resolveOutputTarget(const std::string& path);
 
+/// Whether writing `a` and writing `b` replace one file, however each is spelled (relative or
+/// absolute, through symbolic links, existing or to be created). Two stream targets never do:
+/// two outputs into one terminal, pipe or open descriptor are written one after the other.
+bool sameOutputFile(const std::string& a, const std::string& b);
+
 /// Throws lcl::Error naming `path` unless an output can go there: a stream target, or a file
 /// (not a directory) in a directory this process may write into. For a command to check its
 /// output paths before a long run rather than after it.
