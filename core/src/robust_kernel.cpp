@@ -1,6 +1,9 @@
 #include "lcl/core/robust_kernel.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <vector>
 
 #include "lcl/core/exceptions.hpp"
 
@@ -70,14 +73,33 @@ double DcsKernel::weight(double d) const {
   return s * s;
 }
 
+namespace {
+constexpr std::array<const char*, 5> kKernelNames = {"huber", "cauchy", "geman_mcclure", "tukey",
+                                                     "dcs"};
+}  // namespace
+
+bool isRobustKernelName(const std::string& name) {
+  return std::find(kKernelNames.begin(), kKernelNames.end(), name) != kKernelNames.end();
+}
+
+std::string robustKernelChoices(const std::string& also) {
+  std::vector<std::string> names(kKernelNames.begin(), kKernelNames.end());
+  if (!also.empty()) names.push_back(also);
+  std::string joined;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    joined += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+  }
+  return joined;
+}
+
 RobustKernelPtr makeRobustKernel(const std::string& name, double parameter) {
   if (name == "huber") return std::make_shared<HuberKernel>(parameter);
   if (name == "cauchy") return std::make_shared<CauchyKernel>(parameter);
   if (name == "geman_mcclure") return std::make_shared<GemanMcClureKernel>(parameter);
   if (name == "tukey") return std::make_shared<TukeyKernel>(parameter);
   if (name == "dcs") return std::make_shared<DcsKernel>(parameter);
-  throw InvalidArgument("unknown robust kernel '" + name +
-                        "' (expected huber, cauchy, geman_mcclure, tukey or dcs)");
+  throw InvalidArgument("unknown robust kernel '" + name + "' (expected " + robustKernelChoices() +
+                        ")");
 }
 
 }  // namespace lcl

@@ -43,7 +43,12 @@ double odometryTranslationSigma(const OdometryNoiseParams& params, double step_m
 }
 
 RobustKernelPtr makeKernelOrGaussian(const std::string& name, double parameter) {
-  return name == "none" ? nullptr : makeRobustKernel(name, parameter);
+  if (name == "none") return nullptr;
+  if (!isRobustKernelName(name)) {
+    throw InvalidArgument("unknown robust kernel '" + name + "' (expected " +
+                          robustKernelChoices("none") + ")");
+  }
+  return makeRobustKernel(name, parameter);
 }
 
 void ScrPriorParams::validate() const {

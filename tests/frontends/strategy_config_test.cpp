@@ -91,6 +91,13 @@ TEST(StrategyConfig, NamesTheKeyTheValueAndTheLine) {
   EXPECT_NE(typo.find("test.yaml:2:"), std::string::npos) << typo;
   EXPECT_NE(typo.find("unknown key 'turning.keyframe_window'"), std::string::npos) << typo;
 
+  const std::string kernel = errorOf("scr_prior:\n  kernel: hubr\n");
+  EXPECT_NE(kernel.find("test.yaml:2:"), std::string::npos) << kernel;
+  EXPECT_NE(kernel.find("unknown robust kernel 'hubr' (expected huber, cauchy, geman_mcclure, "
+                        "tukey, dcs or none)"),
+            std::string::npos)
+      << kernel;
+
   const std::string strategy = errorOf("strategy: sparse\n");
   EXPECT_NE(strategy.find("unknown strategy 'sparse'"), std::string::npos) << strategy;
 
@@ -266,6 +273,15 @@ TEST(StrategyConfig, RejectsAKeyGivenTwice) {
 TEST(StrategyConfig, RejectsMalformedYamlWithItsLine) {
   const std::string error = errorOf("strategy: dense\nturning: [1, 2\n");
   EXPECT_NE(error.find("test.yaml:3:"), std::string::npos) << error;
+  // yaml-cpp says "illegal map value" or "illegal tab when looking for indentation".
+  for (const std::string& tabbed :
+       {std::string("scr_prior:\n\tkernel: huber\n"),
+        std::string("scr_prior:\n  kernel: huber\n \trmse_power: 2\n")}) {
+    const std::string tab = errorOf(tabbed);
+    const std::string line = tabbed.find(" \t") == std::string::npos ? "2" : "3";
+    EXPECT_NE(tab.find("test.yaml:" + line + ": a tab in the indentation"), std::string::npos)
+        << tab;
+  }
   try {
     loadFusionConfig("/nonexistent/config.yaml");
     FAIL() << "no exception";

@@ -364,6 +364,18 @@ FusionConfig readSections(const std::string& source, const YAML::Node& root,
   return c;
 }
 
+/// Whether the indentation of line `number` (from 1) of `text` holds a tab.
+bool lineIndentedWithTab(const std::string& text, std::size_t number) {
+  std::size_t begin = 0;
+  for (std::size_t line = 1; line < number; ++line) {
+    begin = text.find('\n', begin);
+    if (begin == std::string::npos) return false;
+    ++begin;
+  }
+  const std::size_t indent_end = text.find_first_not_of(" \t", begin);
+  return text.find('\t', begin) < std::min(indent_end, text.size());
+}
+
 }  // namespace
 
 FusionConfig parseFusionConfig(const std::string& yaml_text, const std::string& source,
@@ -372,7 +384,12 @@ FusionConfig parseFusionConfig(const std::string& yaml_text, const std::string& 
   try {
     root = YAML::Load(yaml_text);
   } catch (const YAML::ParserException& e) {
-    throw ParseError(source, static_cast<std::size_t>(e.mark.line + 1), e.msg);
+    const std::size_t line = static_cast<std::size_t>(e.mark.line + 1);
+    // yaml-cpp's words for it ("illegal map value", ...) do not say what is wrong.
+    if (lineIndentedWithTab(yaml_text, line)) {
+      throw ParseError(source, line, "a tab in the indentation (YAML indents with spaces)");
+    }
+    throw ParseError(source, line, e.msg);
   }
   if (!root || root.IsNull())
     return FusionConfig::defaultsFor(strategy.value_or(StrategyKind::kDense));

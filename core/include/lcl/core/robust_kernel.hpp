@@ -84,6 +84,13 @@ class DcsKernel final : public RobustKernel {
   double phi_;
 };
 
+/// Whether makeRobustKernel knows `name`.
+bool isRobustKernelName(const std::string& name);
+
+/// The names makeRobustKernel knows, for messages: "huber, cauchy, geman_mcclure, tukey or
+/// dcs", with `also` (e.g. "none") as the last choice when given.
+std::string robustKernelChoices(const std::string& also = "");
+
 /// Builds a kernel by name ("huber", "cauchy", "geman_mcclure", "tukey", "dcs") and
 /// parameter; throws InvalidArgument for an unknown name or a parameter that is not > 0.
 RobustKernelPtr makeRobustKernel(const std::string& name, double parameter);
