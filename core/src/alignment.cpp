@@ -7,8 +7,12 @@
 
 namespace lcl {
 
-SE3 alignRigid(const std::vector<Vector3>& p_a, const std::vector<Vector3>& p_b,
-               const std::vector<double>* weights) {
+namespace {
+
+/// Kabsch with weights; `R_b_a_sum`, given, is sum_k R_b[k] R_a[k]^T of the orientations, added
+/// to the cross-covariance where the positions' leaves a direction undetermined.
+SE3 kabsch(const std::vector<Vector3>& p_a, const std::vector<Vector3>& p_b,
+           const std::vector<double>* weights, const Matrix3* R_b_a_sum) {
   const std::size_t n = p_a.size();
   if (n != p_b.size()) {
     throw InvalidArgument("alignRigid: " + std::to_string(n) + " points against " +
@@ -42,11 +46,42 @@ SE3 alignRigid(const std::vector<Vector3>& p_a, const std::vector<Vector3>& p_b,
   for (std::size_t k = 0; k < n; ++k) {
     H += weight(k) * (p_b[k] - mean_b) * (p_a[k] - mean_a).transpose();
   }
+  if (R_b_a_sum) {
+    // Positions on one line (or at one point) leave the rotation about it free: the second
+    // singular value is then rounding. The orientations, weighted 1e-6 of the positions' first
+    // singular value, fill the free directions and barely move the determined ones.
+    const Vector3 sigma = Eigen::JacobiSVD<Matrix3>(H).singularValues();
+    if (sigma(1) <= 1e-9 * sigma(0)) {
+      H += (sigma(0) > 0.0 ? 1e-6 * sigma(0) / static_cast<double>(n) : 1.0) * *R_b_a_sum;
+    }
+  }
   const Eigen::JacobiSVD<Matrix3> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Matrix3 D = Matrix3::Identity();
   D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1.0 : 1.0;
   const Matrix3 R_a_b = svd.matrixV() * D * svd.matrixU().transpose();
   return SE3(SO3::fromMatrix(R_a_b), mean_a - R_a_b * mean_b);
+}
+
+}  // namespace
+
+SE3 alignRigid(const std::vector<Vector3>& p_a, const std::vector<Vector3>& p_b,
+               const std::vector<double>* weights) {
+  return kabsch(p_a, p_b, weights, nullptr);
+}
+
+SE3 alignRigid(const std::vector<SE3>& T_a, const std::vector<SE3>& T_b) {
+  if (T_a.size() != T_b.size()) {
+    throw InvalidArgument("alignRigid: " + std::to_string(T_a.size()) + " poses against " +
+                          std::to_string(T_b.size()));
+  }
+  std::vector<Vector3> p_a, p_b;
+  Matrix3 R_b_a_sum = Matrix3::Zero();
+  for (std::size_t k = 0; k < T_a.size(); ++k) {
+    p_a.push_back(T_a[k].translation());
+    p_b.push_back(T_b[k].translation());
+    R_b_a_sum += T_b[k].rotation().matrix() * T_a[k].rotation().matrix().transpose();
+  }
+  return kabsch(p_a, p_b, nullptr, &R_b_a_sum);
 }
 
 }  // namespace lcl

@@ -36,16 +36,8 @@ SE3 alignmentTransform(const std::vector<SE3>& T_world_est, const std::vector<SE
       return SE3();
     case Alignment::kFirstPose:
       return T_world_gt.front() * T_world_est.front().inverse();
-    case Alignment::kSe3: {
-      std::vector<Vector3> p_gt, p_est;
-      p_gt.reserve(T_world_gt.size());
-      p_est.reserve(T_world_est.size());
-      for (std::size_t k = 0; k < T_world_gt.size(); ++k) {
-        p_gt.push_back(T_world_gt[k].translation());
-        p_est.push_back(T_world_est[k].translation());
-      }
-      return alignRigid(p_gt, p_est);
-    }
+    case Alignment::kSe3:
+      return alignRigid(T_world_gt, T_world_est);
   }
   return SE3();
 }

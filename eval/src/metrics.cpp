@@ -1,6 +1,8 @@
 #include "lcl/eval/metrics.hpp"
 
+#include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "lcl/core/exceptions.hpp"
 
@@ -36,6 +38,19 @@ PairedPoses pair(const io::Trajectory& estimate, const io::Trajectory& ground_tr
     paired.T_world_est.push_back(estimate[i].T_world_body);
     paired.T_world_gt.push_back(ground_truth[j].T_world_body);
   }
+  // A NaN would leave the mean NaN, the max and median quietly finite, and every KITTI segment
+  // through it missing: the readers reject it, a trajectory built in code has to be checked here.
+  const auto requireFinite = [](const io::Trajectory& trajectory, std::size_t k, const char* what) {
+    const SE3& T = trajectory[k].T_world_body;
+    if (!T.translation().allFinite() || !T.rotation().quaternion().coeffs().allFinite() ||
+        !std::isfinite(trajectory[k].t)) {
+      throw InvalidArgument(std::string(what) + " pose " + std::to_string(k) +
+                            " is not finite (time " + numberForMessage(trajectory[k].t) + ")");
+    }
+  };
+  for (std::size_t k = 0; k < estimate.size(); ++k) requireFinite(estimate, k, "estimated");
+  for (std::size_t k = 0; k < ground_truth.size(); ++k)
+    requireFinite(ground_truth, k, "ground-truth");
   return paired;
 }
 
@@ -50,6 +65,19 @@ JsonObject relativeJson(const RelativeErrorSummary& s) {
   o.add("translation_percent", s.translation_percent)
       .add("rotation_deg_per_100m", s.rotation_deg_per_100m);
   return o.add("segments", s.segments);
+}
+
+/// "0.794 %  0.618 deg/100m  (445 segments)", with n/a for the means without segments.
+std::string relativeLine(const RelativeErrorSummary& r) {
+  char buffer[128];
+  if (r.segments == 0) {
+    std::snprintf(buffer, sizeof(buffer),
+                  "n/a (0 segments: the path is shorter than the shortest segment)");
+  } else {
+    std::snprintf(buffer, sizeof(buffer), "%.3f %%  %.3f deg/100m  (%zu segments)",
+                  r.translation_percent, r.rotation_deg_per_100m, r.segments);
+  }
+  return buffer;
 }
 
 }  // namespace
@@ -119,15 +147,14 @@ std::string formatMetrics(const Metrics& m) {
                 "poses: %zu estimated, %zu ground truth, %zu paired by %s; alignment: %s\n"
                 "ATE (m):   mean %.3f  median %.3f  rmse %.3f  max %.3f\n"
                 "ARE (deg): mean %.3f  median %.3f  rmse %.3f  max %.3f\n"
-                "RPE 100 m:      %.3f %%  %.3f deg/100m  (%zu segments)\n"
-                "RPE 100-800 m:  %.3f %%  %.3f deg/100m  (%zu segments)\n"
+                "RPE 100 m:      %s\n"
+                "RPE 100-800 m:  %s\n"
                 "end point (m):  %.3f\n",
                 m.estimate_poses, m.ground_truth_poses, m.associated_poses, toString(m.association),
                 toString(m.alignment), m.ate_m.mean, m.ate_m.median, m.ate_m.rmse, m.ate_m.max,
                 m.are_deg.mean, m.are_deg.median, m.are_deg.rmse, m.are_deg.max,
-                m.rpe_100m.translation_percent, m.rpe_100m.rotation_deg_per_100m,
-                m.rpe_100m.segments, m.rpe_100_800m.translation_percent,
-                m.rpe_100_800m.rotation_deg_per_100m, m.rpe_100_800m.segments, m.end_point_error_m);
+                relativeLine(m.rpe_100m).c_str(), relativeLine(m.rpe_100_800m).c_str(),
+                m.end_point_error_m);
   return buffer;
 }
 

@@ -101,4 +101,40 @@ TEST(AlignRigidTest, BadInputsThrow) {
   EXPECT_THROW(lcl::alignRigid(three, with_nan), lcl::NumericalError);
 }
 
+std::vector<SE3> transformedPoses(const SE3& T_a_b, const std::vector<SE3>& T_b) {
+  std::vector<SE3> T_a;
+  for (const SE3& T : T_b) T_a.push_back(T_a_b * T);
+  return T_a;
+}
+
+// A car on a straight road, or standing still: the positions fix at most the road's direction,
+// and the orientations the rest.
+TEST(AlignRigidTest, PosesOnOneLineOrAtOnePointTakeTheRotationFromTheirOrientations) {
+  std::mt19937 rng(40);
+  const SE3 T_a_b = SE3::Exp((lcl::Vector6() << 0.7, -0.2, 0.3, 15.0, -4.0, 2.0).finished());
+  std::vector<SE3> on_a_line, at_a_point;
+  for (int k = 0; k < 60; ++k) {
+    const SE3 turned = lcl::testing::randomPose(rng, 0.0, 0.3);
+    on_a_line.push_back(SE3(turned.rotation(), Vector3(1.5 * k, 0.0, 0.0)));
+    at_a_point.push_back(SE3(turned.rotation(), Vector3(3.0, -2.0, 1.0)));
+  }
+  for (const auto& T_b : {on_a_line, at_a_point}) {
+    const SE3 estimate = lcl::alignRigid(transformedPoses(T_a_b, T_b), T_b);
+    EXPECT_TRUE(estimate.isApprox(T_a_b, 1e-9)) << estimate << " vs " << T_a_b;
+  }
+  // Elsewhere the positions alone decide, as the point version does.
+  std::vector<SE3> spread;
+  for (const Vector3& p : randomPoints(rng, 20, 10.0)) {
+    spread.push_back(SE3(lcl::testing::randomPose(rng, 0.0, 3.0).rotation(), p));
+  }
+  std::vector<Vector3> p_spread;
+  for (const SE3& T : spread) p_spread.push_back(T.translation());
+  std::vector<SE3> moved = transformedPoses(T_a_b, spread);
+  for (SE3& T : moved) T = T * SE3::Exp((lcl::Vector6() << 0.1, 0, 0, 0, 0, 0).finished());
+  EXPECT_TRUE(lcl::alignRigid(moved, spread)
+                  .isApprox(lcl::alignRigid(transformed(T_a_b, p_spread), p_spread), 1e-12));
+  EXPECT_THROW(lcl::alignRigid(moved, std::vector<SE3>(spread.begin(), spread.end() - 1)),
+               lcl::InvalidArgument);
+}
+
 }  // namespace

@@ -63,6 +63,60 @@ TEST(Metrics, RotatedCopyWithSe3AlignmentIsZero) {
   EXPECT_TRUE(m.T_gt_est.isApprox(T_est_gt.inverse(), 1e-9));
 }
 
+// On a straight road (or standing still) the positions leave the rotation about the road free;
+// the orientations decide it, so a rigid copy still has no rotation error.
+TEST(Metrics, Se3AlignmentOfAStraightDriveTakesTheRollFromTheOrientations) {
+  io::Trajectory gt;
+  for (int k = 0; k < 60; ++k) {
+    gt.push_back(
+        {0.1 * k, SE3(SO3::Exp(Vector3(0.01 * std::sin(k), 0, 0.02 * k)), Vector3(1.0 * k, 0, 0))});
+  }
+  const SE3 T_est_gt(SO3::Exp(Vector3(0.698, 0.0, 0.0)), Vector3(3, 4, 5));  // 40 deg of roll
+  for (const bool standing : {false, true}) {
+    io::Trajectory est = gt;
+    for (io::StampedPose& pose : est) {
+      if (standing) pose.T_world_body = SE3(pose.T_world_body.rotation(), Vector3(7, 8, 9));
+      pose.T_world_body = T_est_gt * pose.T_world_body;
+    }
+    io::Trajectory reference = gt;
+    if (standing) {
+      for (io::StampedPose& pose : reference) {
+        pose.T_world_body = SE3(pose.T_world_body.rotation(), Vector3(7, 8, 9));
+      }
+    }
+    MetricsParams params;
+    params.alignment = Alignment::kSe3;
+    const Metrics m = computeMetrics(est, reference, params);
+    EXPECT_LT(m.ate_m.max, 1e-9) << standing;
+    EXPECT_LT(m.are_deg.max, 1e-6) << standing;
+  }
+}
+
+TEST(Metrics, AShortTrajectoryHasNoRelativeErrorRatherThanAPerfectOne) {
+  const io::Trajectory gt = curvedGroundTruth(50);  // 49 m
+  const Metrics m = computeMetrics(gt, gt);
+  EXPECT_EQ(m.rpe_100m.segments, 0u);
+  EXPECT_TRUE(std::isnan(m.rpe_100m.translation_percent));
+  EXPECT_TRUE(std::isnan(m.rpe_100_800m.rotation_deg_per_100m));
+  EXPECT_NE(formatMetrics(m).find("RPE 100 m:      n/a (0 segments"), std::string::npos)
+      << formatMetrics(m);
+  EXPECT_NE(toJson(m).str().find("\"translation_percent\": null"), std::string::npos);
+}
+
+TEST(Metrics, ANonFinitePoseIsRejected) {
+  const io::Trajectory gt = curvedGroundTruth(300);
+  io::Trajectory est = gt;
+  est[120].T_world_body = SE3(est[120].T_world_body.rotation(), Vector3(std::nan(""), 0, 0));
+  try {
+    computeMetrics(est, gt);
+    FAIL() << "no exception";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("estimated pose 120 is not finite"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(computeMetrics(gt, est), InvalidArgument);
+}
+
 TEST(Metrics, RotationErrorIsTheAngleInDegrees) {
   const io::Trajectory gt = curvedGroundTruth(20);
   io::Trajectory est = gt;

@@ -8,6 +8,7 @@
 /// Segments that run past the end are skipped. Independent of any global alignment.
 
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 #include "lcl/core/se3.hpp"
@@ -36,11 +37,12 @@ struct SegmentError {
 
 /// Mean over a set of segments, in the units the devkit prints.
 struct RelativeErrorSummary {
-  /// Mean translation error (% of distance travelled).
-  double translation_percent = 0.0;
-  /// Mean rotation error (deg per 100 m).
-  double rotation_deg_per_100m = 0.0;
-  /// Number of segments averaged (0: trajectory shorter than every length; the means are 0).
+  /// Mean translation error (% of distance travelled); NaN without segments.
+  double translation_percent = std::numeric_limits<double>::quiet_NaN();
+  /// Mean rotation error (deg per 100 m); NaN without segments.
+  double rotation_deg_per_100m = std::numeric_limits<double>::quiet_NaN();
+  /// Number of segments averaged (0: trajectory shorter than every length; the means are NaN,
+  /// not a perfect 0).
   std::size_t segments = 0;
 };
 
