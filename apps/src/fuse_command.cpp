@@ -11,7 +11,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <limits>
 #include <optional>
 #include <string>
 
@@ -227,8 +226,10 @@ frontends::FusionConfig makeConfig(const FuseOptions& o) {
     if (c.strategy != frontends::StrategyKind::kInterval) {
       const std::string source =
           o.config.empty() ? std::string("the default strategy is ") : o.config + " sets strategy ";
-      throw InvalidArgument("--interval applies to the interval strategy, and " + source +
-                            frontends::toString(c.strategy) + ": give --strategy interval");
+      // A usage error (exit 2) like the contradiction with --strategy the parser finds.
+      throw CLI::ValidationError("--interval", "applies to the interval strategy, and " + source +
+                                                   frontends::toString(c.strategy) +
+                                                   ": give --strategy interval");
     }
     c.interval_frames = o.interval;
   }
@@ -258,17 +259,12 @@ SE3 groundTruthAtFirstFrame(const FuseInputs& in, const FuseOptions& o) {
   return (*in.gt)[pairs.front().second].T_world_body;
 }
 
-/// `value` if the trajectory has 100 m segments, otherwise NaN (null in JSON, n/a in the table).
-double perSegment(const eval::Metrics& m, double value) {
-  return m.rpe_100m.segments > 0 ? value : std::numeric_limits<double>::quiet_NaN();
-}
-
 eval::JsonObject metricsJson(const eval::Metrics& m) {
   eval::JsonObject o;
   o.add("ate_m", m.ate_m.mean)
       .add("are_deg", m.are_deg.mean)
-      .add("rte_pct_100m", perSegment(m, m.rpe_100m.translation_percent))
-      .add("rre_deg_100m", perSegment(m, m.rpe_100m.rotation_deg_per_100m))
+      .add("rte_pct_100m", m.rpe_100m.translation_percent)  // NaN (null) without segments
+      .add("rre_deg_100m", m.rpe_100m.rotation_deg_per_100m)
       .add("rpe_100m_segments", m.rpe_100m.segments)
       .add("end_point_m", m.end_point_error_m)
       .add("associated_poses", m.associated_poses);

@@ -203,7 +203,11 @@ void Hypothesis::tryAnchor() {
   if (anchor_samples.size() < static_cast<std::size_t>(params.anchor.num_samples)) return;
   const AnchorResult result = estimateAnchor(anchor_samples, params.anchor);
   if (!result.found) {
-    log("anchor: " + result.message + "; sliding the sample window");
+    // Logged at the 1st, 2nd, 4th, 8th, ... window: an SCR in another frame fails at every one.
+    if (const std::size_t n = ++anchor_windows_failed; (n & (n - 1)) == 0) {
+      log("anchor: " + result.message + "; sliding the sample window (window " +
+          std::to_string(n) + " without consensus, at frame " + std::to_string(i) + ")");
+    }
     anchor_samples.erase(anchor_samples.begin());
     return;
   }

@@ -134,6 +134,7 @@ struct Hypothesis final : FrameAccess {
   bool anchored = false;
   std::vector<AnchorSample> anchor_samples;
   std::size_t anchor_samples_taken = 0;  // over the run, the slid-out ones included
+  std::size_t anchor_windows_failed = 0;
   bool anchor_sample_due = false;
   std::unordered_set<std::size_t> anchor_inliers;
   std::size_t gauge_frame = 0;  // the first anchor inlier: where the loose gauge prior sits

@@ -363,11 +363,14 @@ TEST(FuseCommand, ContradictoryOptionsAreUsageErrors) {
   EXPECT_NE(dense.run.err.find("--interval: applies to --strategy interval, not --strategy dense"),
             std::string::npos)
       << dense.run.err;
-  expectOneErrorLine(fuse(dir, slam, slam, {"--interval", "50"}), "--interval",
+  const FuseRun by_default = fuse(dir, slam, slam, {"--interval", "50"});
+  expectOneErrorLine(by_default, "--interval",
                      "the default strategy is dense: give --strategy interval");
+  EXPECT_EQ(by_default.run.exit_code, 2);
   const std::string config = dir.write("turning.yaml", "strategy: turning\n");
-  expectOneErrorLine(fuse(dir, slam, slam, {"--config", config, "--interval", "50"}), config,
-                     "sets strategy turning: give --strategy interval");
+  const FuseRun by_config = fuse(dir, slam, slam, {"--config", config, "--interval", "50"});
+  expectOneErrorLine(by_config, config, "sets strategy turning: give --strategy interval");
+  EXPECT_EQ(by_config.run.exit_code, 2);
   const FuseRun no_gt = fuse(dir, slam, slam, {"--anchor", "gt-first"});
   EXPECT_EQ(no_gt.run.exit_code, 2);
   EXPECT_NE(no_gt.run.err.find("--anchor: gt-first needs --gt"), std::string::npos)
