@@ -66,8 +66,9 @@ void NoiseModelFactor::whitenInPlace(VectorX& r, std::vector<MatrixX>& J) const 
 
 namespace detail {
 
-void checkNoiseDim(const NoiseModel& noise_model, int residual_dim, const KeyVector& keys) {
-  if (noise_model.dim() == residual_dim) return;
+const MatrixX& checkedSqrtInformation(const NoiseModel& noise_model, int residual_dim,
+                                      const KeyVector& keys) {
+  if (noise_model.dim() == residual_dim) return noise_model.sqrtInformation();
   std::string names;
   for (Key key : keys) names += " " + key.toString();
   throw InvalidArgument("factor on" + names + ": noise model has dimension " +

@@ -85,6 +85,28 @@ class NoiseModelFactor : public Factor {
   NoiseModel noise_model_;
 };
 
+namespace detail {
+
+/// Multiplies by a factor's square-root information matrix; by its diagonal alone when every
+/// off-diagonal entry is zero (the usual sigmas-per-axis noise), a sixth of the products.
+template <int D>
+class Whitener {
+ public:
+  explicit Whitener(const MatrixX& sqrt_information);
+
+  Eigen::Matrix<double, D, 1> whiten(const Eigen::Matrix<double, D, 1>& r) const;
+  /// `out = scale * sqrt_information * J`, resizing `out` only if its shape differs.
+  template <int N>
+  void writeWhitened(const Eigen::Matrix<double, D, N>& J, double scale, MatrixX& out) const;
+
+ private:
+  Eigen::Matrix<double, D, D> sqrt_information_;
+  Eigen::Matrix<double, D, 1> diagonal_;
+  bool is_diagonal_ = false;
+};
+
+}  // namespace detail
+
 /// Fixed-size base for a factor on one variable: implement `evaluateError`.
 template <int D, class T1>
 class UnaryFactor : public NoiseModelFactor {
@@ -103,7 +125,7 @@ class UnaryFactor : public NoiseModelFactor {
   VectorX unwhitenedError(const Values& values, std::vector<MatrixX>* J) const override;
 
  private:
-  Eigen::Matrix<double, D, D> sqrt_information_;
+  detail::Whitener<D> whitener_;
 };
 
 /// Fixed-size base for a factor on two variables: implement `evaluateError`.
@@ -126,7 +148,7 @@ class BinaryFactor : public NoiseModelFactor {
   VectorX unwhitenedError(const Values& values, std::vector<MatrixX>* J) const override;
 
  private:
-  Eigen::Matrix<double, D, D> sqrt_information_;
+  detail::Whitener<D> whitener_;
 };
 
 }  // namespace lcl
