@@ -8,6 +8,7 @@
 #include "bad_factors.hpp"
 #include "incremental_test_graphs.hpp"
 #include "lcl/backend/incremental_smoother.hpp"
+#include "lcl/backend/levenberg_marquardt.hpp"
 #include "lcl/core/exceptions.hpp"
 
 namespace lcl::backend {
@@ -265,6 +266,61 @@ TEST(IncrementalSmoother, AFailedReorderIsNotRetriedAtEveryStep) {
             .reordered);
   }
   EXPECT_EQ(linearizations, 3);
+}
+
+// A failed update that had relinearized first: the cached linearizations it rewrote come back
+// with the linearization points. Taking a factor out later subtracts its cached linearization,
+// so a stale one would stay in H for good: a twin that never saw the failure must stay
+// bit-identical through later relinearizing updates.
+TEST(IncrementalSmoother, AFailedUpdateRestoresTheCachedLinearizations) {
+  const auto g = testing::makeLoopGraph(40, 3);
+  IncrementalSmootherParams params;
+  params.relinearize_skip = 1;
+  params.relinearize_threshold = 1e-9;
+  IncrementalSmoother failed(params), twin(params), probe(params);
+  for (IncrementalSmoother* smoother : {&failed, &twin, &probe}) {
+    smoother->update(g.anchorsThenFactors(), g.initial);
+  }
+  // Accepted by the update's check (its first linearization), it throws when it is added,
+  // after the step moved every variable and relinearized every factor.
+  int linearizations = 0;
+  const auto throwing =
+      std::make_shared<CountingPrior>(Key(5), g.initial.at<SE3>(Key(5)), &linearizations, 2);
+  // The step the failed update takes too:
+  ASSERT_GT(probe.update({}, Values()).variables_relinearized, 30u);
+  EXPECT_THROW(failed.update({throwing}, Values()), std::domain_error);
+  for (int k = 0; k < 6; ++k) {
+    failed.update({}, Values());
+    twin.update({}, Values());
+  }
+  EXPECT_EQ(failed.error(), twin.error());
+  for (Key key : twin.estimate().keys()) {
+    ASSERT_TRUE(failed.estimate<SE3>(key).isApprox(twin.estimate<SE3>(key), 0.0)) << key;
+  }
+}
+
+// The same for a reorder given up part way (its fragile factor throws after others were
+// relinearized): with a stale cached linearization the settled state would not be the optimum.
+TEST(IncrementalSmoother, AFailedReorderRestoresTheCachedLinearizations) {
+  const auto g = testing::makeLoopGraph(40, 3);
+  IncrementalSmootherParams params = reorderingSoon();
+  params.relinearize_threshold = 1e-9;
+  IncrementalSmoother smoother(params);
+  std::vector<FactorPtr> first = allButTheClosure(g);
+  first.push_back(std::make_shared<FragilePrior>(Key(20), g.initial.at<SE3>(Key(20))));
+  const FactorId fragile = smoother.update(first, g.initial).new_factor_ids.back();
+  ASSERT_FALSE(smoother.update({g.factors.back()}, Values()).reordered);
+  EXPECT_THROW(smoother.update({}, Values()), std::domain_error);
+  smoother.update({}, Values(), {fragile});
+  for (int k = 0; k < 30; ++k) smoother.relinearizeAll();
+  LevenbergMarquardtParams lm;
+  lm.relative_error_tol = 1e-12;
+  lm.absolute_error_tol = 1e-14;
+  const FactorGraph graph = g.all();
+  const Values optimum = optimizeLevenbergMarquardt(graph, g.initial, lm).values;
+  for (Key key : optimum.keys()) {
+    ASSERT_TRUE(smoother.estimate<SE3>(key).isApprox(optimum.at<SE3>(key), 1e-7)) << key;
+  }
 }
 
 TEST(IncrementalSmoother, EstimateOfUnknownKeyOrWrongType) {
