@@ -205,8 +205,8 @@ void Hypothesis::tryAnchor() {
   if (!result.found) {
     // Logged at the 1st, 2nd, 4th, 8th, ... window: an SCR in another frame fails at every one.
     if (const std::size_t n = ++anchor_windows_failed; (n & (n - 1)) == 0) {
-      log("anchor: " + result.message + "; sliding the sample window (window " +
-          std::to_string(n) + " without consensus, at frame " + std::to_string(i) + ")");
+      log("anchor: " + result.message + "; sliding the sample window (window " + std::to_string(n) +
+          " without consensus, at frame " + std::to_string(i) + ")");
     }
     anchor_samples.erase(anchor_samples.begin());
     return;
