@@ -296,8 +296,8 @@ void printTable(const eval::Metrics& scr, const eval::Metrics& slam, const eval:
 }
 
 void runFuse(const FuseOptions& o) {
+  const frontends::FusionConfig config = makeConfig(o);  // a usage error before long reads
   const FuseInputs in = readInputs(o);
-  const frontends::FusionConfig config = makeConfig(o);
   io::OutputDirectory out_dir(o.out);  // before the run, not after it
   std::optional<SE3> first;
   if (config.fusion.anchor_mode == frontends::AnchorMode::kGroundTruthFirst) {

@@ -35,12 +35,14 @@ Matrix6& offDiagonalBlock(VarNode& column, int row, std::size_t& num_blocks) {
 }  // namespace
 
 VarNode& IncrementalSmoother::State::mutableNode(int j) {
+  // Each journal record is counted only once complete: an allocation failing half way leaves
+  // nothing for rollback() to restore wrongly (the node is not changed yet).
   if (journaling && static_cast<std::size_t>(j) < journal.num_nodes && journal_stamp[j] != stamp) {
-    journal_stamp[j] = stamp;
     const std::size_t t = journal.touched.size();
-    journal.touched.push_back(j);
     if (journal.saved.size() <= t) journal.saved.emplace_back();
     journal.saved[t].save(nodes[j]);
+    journal.touched.push_back(j);
+    journal_stamp[j] = stamp;
   }
   return nodes[j];
 }
@@ -51,15 +53,16 @@ void IncrementalSmoother::State::installColumn(int j, const Matrix6& L_diag,
                                                std::vector<Matrix6>& blocks) {
   VarNode& nj = nodes[j];
   if (journaling && static_cast<std::size_t>(j) < journal.num_nodes && column_stamp[j] != stamp) {
-    column_stamp[j] = stamp;
     if (journal.columns.size() <= journal.num_columns) journal.columns.emplace_back();
-    SavedColumn& saved = journal.columns[journal.num_columns++];
+    SavedColumn& saved = journal.columns[journal.num_columns];
     saved.position = j;
     saved.L_diag = nj.L_diag;
     saved.L_diag_inv = nj.L_diag_inv;
     saved.y = nj.y;
     std::swap(saved.L_rows, nj.L_rows);
     std::swap(saved.L_blocks, nj.L_blocks);
+    ++journal.num_columns;
+    column_stamp[j] = stamp;
   }
   nj.L_diag = L_diag;
   nj.L_diag_inv = L_diag_inv;
@@ -143,20 +146,21 @@ void IncrementalSmoother::State::cacheLinearization(FactorId id) {
   std::size_t size = static_cast<std::size_t>(linearized.residual.size());
   for (const MatrixX& J : linearized.jacobians) size += static_cast<std::size_t>(J.size());
   if (slot.cached == FactorSlot::kNotCached) {  // a new factor: appended (rollback truncates)
-    slot.cached = linearization_cache.size();
-    slot.cached_size = size;
     linearization_cache.resize(linearization_cache.size() + size);
+    slot.cached = linearization_cache.size() - size;
+    slot.cached_size = size;
   } else if (size != slot.cached_size) {
     throw InvalidArgument("IncrementalSmoother: factor " + std::to_string(id) + " on " +
                           slot.factor->keys().front().toString() +
                           " changed the shape of its linearization");
   } else if (journaling && id < journal.num_factor_slots) {
     if (cache_stamp.size() < factors.size()) cache_stamp.resize(factors.size(), 0);
-    if (cache_stamp[id] != journal.generation) {  // saved once per update
-      cache_stamp[id] = journal.generation;
+    if (cache_stamp[id] != journal.generation) {  // saved once per update, recorded once saved
       const double* old = linearization_cache.data() + slot.cached;
-      journal.cache_saved.push_back({slot.cached, journal.cache_values.size(), size});
+      const std::size_t saved = journal.cache_values.size();
       journal.cache_values.insert(journal.cache_values.end(), old, old + size);
+      journal.cache_saved.push_back({slot.cached, saved, size});
+      cache_stamp[id] = journal.generation;
     }
   }
   double* out = linearization_cache.data() + slot.cached;

@@ -152,10 +152,12 @@ bool IncrementalSmoother::State::reorder(const std::vector<RelinearizationMove>&
     }
   }
   if (!rebuild_H) permuteOffDiagonal(nodes, new_position, fresh);
+  // Copies first: an allocation failing here leaves everything as it was.
+  std::vector<int> old_factor_positions = factor_positions;
+  const std::vector<int> old_candidates = candidates;
   std::vector<VarNode> old_nodes = std::exchange(nodes, std::move(fresh));
   std::vector<Vector6> old_delta = std::exchange(delta, std::move(fresh_delta));
-  std::vector<int> old_factor_positions = factor_positions;
-  const std::vector<int> old_candidates = std::exchange(candidates, {});
+  candidates.clear();  // keeps its capacity: the back-substitution below must not allocate
   const std::size_t old_H = num_H_blocks, old_L = num_L_blocks;
   for (int& p : factor_positions) p = new_position[p];
   for (int p = 0; p < n; ++p) position[nodes[p].key] = p;

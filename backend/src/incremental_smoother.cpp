@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <new>
 #include <string>
 #include <unordered_set>
 
@@ -179,7 +180,7 @@ void rollback(IncrementalSmoother::State& s) {
     std::swap(node.L_blocks, saved.L_blocks);
   }
   for (std::size_t p = j.num_nodes; p < s.nodes.size(); ++p) {
-    s.theta.erase(s.nodes[p].key);
+    if (s.theta.exists(s.nodes[p].key)) s.theta.erase(s.nodes[p].key);
     s.position.erase(s.nodes[p].key);
   }
   s.nodes.resize(j.num_nodes);
@@ -219,10 +220,13 @@ void addVariables(IncrementalSmoother::State& s, const Values& new_values) {
     if (thresholds != s.params.relinearize_thresholds.end()) {
       node.relinearize_threshold.head(node.dim) = thresholds->second;
     }
-    s.position.emplace(key, static_cast<int>(s.nodes.size()));
-    s.theta.insert(key, node.theta);
+    // The node first: rollback() takes out the keys of the nodes past the journal's count,
+    // whichever of the maps below got them before an allocation failed.
+    const Value theta = node.theta;
     s.nodes.push_back(std::move(node));
     s.delta.push_back(Vector6::Zero());
+    s.position.emplace(key, static_cast<int>(s.nodes.size()) - 1);
+    s.theta.insert(key, theta);
     ++s.num_L_blocks;
     ++s.num_H_blocks;
   }
@@ -251,6 +255,7 @@ bool relinearizationStep(const IncrementalSmoother::State& s, std::size_t count)
 /// The candidates whose delta is above the threshold, with that delta; clears the candidates.
 std::vector<RelinearizationMove> takeRelinearizationMoves(IncrementalSmoother::State& s) {
   std::vector<RelinearizationMove> moves;
+  moves.reserve(s.candidates.size());  // allocates before anything changes
   for (int p : s.candidates) {
     s.mutableNode(p).relinearize_candidate = false;
     if (exceedsRelinearizeThreshold(s.delta[p], s.nodes[p])) {
@@ -344,6 +349,7 @@ UpdateResult runUpdate(IncrementalSmoother::State& s, const std::vector<FactorPt
   validateUpdate(s, new_factors, new_values, factors_to_remove);
   UpdateResult result;
   std::vector<int> moved;  // positions whose linearization point moved, before any reorder
+  std::vector<int> changed;
   ++s.stamp;
   s.seeds.clear();
   s.rank_updated_columns = 0;
@@ -362,19 +368,22 @@ UpdateResult runUpdate(IncrementalSmoother::State& s, const std::vector<FactorPt
       result.new_factor_ids.push_back(addFactor(s, factor));
     }
     s.refactor();
+    // The changed columns: every pre-existing one rewritten (journaled) and every new one.
+    for (std::size_t t = 0; t < s.journal.num_columns; ++t) {
+      changed.push_back(s.journal.columns[t].position);
+    }
+    for (std::size_t p = s.journal.num_nodes; p < s.nodes.size(); ++p) {
+      changed.push_back(static_cast<int>(p));
+    }
+    // Past the undo log nothing may throw, not even std::bad_alloc: the update is made then.
+    // Back-substitution pushes each position at most once onto each of these.
+    s.heap.reserve(s.nodes.size());
+    s.candidates.reserve(s.nodes.size());
   } catch (...) {
     rollback(s);
     throw;
   }
   s.journaling = false;
-  // The changed columns: every pre-existing one rewritten (journaled) and every new one.
-  std::vector<int> changed;
-  for (std::size_t t = 0; t < s.journal.num_columns; ++t) {
-    changed.push_back(s.journal.columns[t].position);
-  }
-  for (std::size_t p = s.journal.num_nodes; p < s.nodes.size(); ++p) {
-    changed.push_back(static_cast<int>(p));
-  }
   result.variables_reeliminated = changed.size();
   result.variables_rank_updated = s.rank_updated_columns;
   s.backSubstitute(changed, false);
@@ -382,13 +391,28 @@ UpdateResult runUpdate(IncrementalSmoother::State& s, const std::vector<FactorPt
   // A due reorder waits for the update before a relinearization step and makes that step's
   // moves itself: it rebuilds every column anyway, and the moves would recompute their paths.
   const std::size_t next = s.update_count + 1;
+  std::vector<RelinearizationMove> moves;
+  bool reorder = false;
   if (s.reorderDue() && relinearizationStep(s, next)) {
-    const std::vector<RelinearizationMove> moves = takeRelinearizationMoves(s);
-    result.reordered = s.reorder(moves);
+    try {
+      moves = takeRelinearizationMoves(s);
+      reorder = true;
+    } catch (const std::bad_alloc&) {  // nothing taken: the reorder waits for the next step
+    }
+  }
+  if (reorder) {
+    try {
+      result.reordered = s.reorder(moves);  // false, state unchanged, on any failure inside
+    } catch (const std::bad_alloc&) {       // in its preparation, before it changes anything
+      result.reordered = false;
+    }
     if (result.reordered) {
       result.variables_reeliminated = s.nodes.size();
       // With a step in this update too, a variable may have moved twice: counted once.
-      for (const RelinearizationMove& move : moves) moved.push_back(move.position);
+      try {
+        for (const RelinearizationMove& move : moves) moved.push_back(move.position);
+      } catch (const std::bad_alloc&) {  // only the count of variables_relinearized is short
+      }
       std::sort(moved.begin(), moved.end());
       moved.erase(std::unique(moved.begin(), moved.end()), moved.end());
     } else {

@@ -18,3 +18,7 @@ lcl_add_test(lcl_incremental_tests
     incremental_rank_update_test.cpp
     incremental_smoother_test.cpp
   LIBS lcl::backend lcl::factors)
+lcl_add_test(lcl_allocation_failure_tests
+  SOURCES
+    incremental_allocation_failure_test.cpp
+  LIBS lcl::backend lcl::factors)

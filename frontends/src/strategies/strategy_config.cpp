@@ -386,7 +386,7 @@ FusionConfig parseFusionConfig(const std::string& yaml_text, const std::string& 
   } catch (const YAML::ParserException& e) {
     const std::size_t line = static_cast<std::size_t>(e.mark.line + 1);
     // yaml-cpp's words for it ("illegal map value", ...) do not say what is wrong.
-    if (lineIndentedWithTab(yaml_text, line)) {
+    if (!e.mark.is_null() && lineIndentedWithTab(yaml_text, line)) {
       throw ParseError(source, line, "a tab in the indentation (YAML indents with spaces)");
     }
     throw ParseError(source, line, e.msg);
