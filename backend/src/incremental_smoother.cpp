@@ -377,8 +377,11 @@ UpdateResult runUpdate(IncrementalSmoother::State& s, const std::vector<FactorPt
     }
     // Past the undo log nothing may throw, not even std::bad_alloc: the update is made then.
     // Back-substitution pushes each position at most once onto each of these.
-    s.heap.reserve(s.nodes.size());
-    s.candidates.reserve(s.nodes.size());
+    for (std::vector<int>* buffer : {&s.heap, &s.candidates}) {
+      if (buffer->capacity() < s.nodes.size()) {  // geometric, like push_back's growth
+        buffer->reserve(std::max(s.nodes.size(), 2 * buffer->capacity()));
+      }
+    }
   } catch (...) {
     rollback(s);
     throw;
