@@ -141,83 +141,13 @@ bool accumulateSixBySix(IncrementalSmoother::State& s, const int* pos, std::uint
 
 }  // namespace
 
-void IncrementalSmoother::State::cacheLinearization(FactorId id) {
-  FactorSlot& slot = factors[id];
-  std::size_t size = static_cast<std::size_t>(linearized.residual.size());
-  for (const MatrixX& J : linearized.jacobians) size += static_cast<std::size_t>(J.size());
-  if (slot.cached == FactorSlot::kNotCached) {  // a new factor: appended (rollback truncates)
-    linearization_cache.resize(linearization_cache.size() + size);
-    slot.cached = linearization_cache.size() - size;
-    slot.cached_size = size;
-  } else if (size != slot.cached_size) {
-    throw InvalidArgument("IncrementalSmoother: factor " + std::to_string(id) + " on " +
-                          slot.factor->keys().front().toString() +
-                          " changed the shape of its linearization");
-  } else if (journaling && id < journal.num_factor_slots) {
-    if (cache_stamp.size() < factors.size()) cache_stamp.resize(factors.size(), 0);
-    if (cache_stamp[id] != journal.generation) {  // saved once per update, recorded once saved
-      const double* old = linearization_cache.data() + slot.cached;
-      const std::size_t saved = journal.cache_values.size();
-      journal.cache_values.insert(journal.cache_values.end(), old, old + size);
-      journal.cache_saved.push_back({slot.cached, saved, size});
-      cache_stamp[id] = journal.generation;
-    }
-  }
-  double* out = linearization_cache.data() + slot.cached;
-  out = std::copy(linearized.residual.data(),
-                  linearized.residual.data() + linearized.residual.size(), out);
-  for (const MatrixX& J : linearized.jacobians) out = std::copy(J.data(), J.data() + J.size(), out);
-}
-
-void IncrementalSmoother::State::loadCachedLinearization(FactorId id) {
-  const FactorSlot& slot = factors[id];
-  const double* in = linearization_cache.data() + slot.cached;
-  const auto rows = static_cast<Eigen::Index>(slot.factor->dim());
-  linearized.residual = Eigen::Map<const VectorX>(in, rows);
-  in += rows;
-  linearized.jacobians.resize(slot.count);
-  for (std::uint32_t a = 0; a < slot.count; ++a) {
-    const Eigen::Index cols = nodes[factor_positions[slot.begin + a]].dim;
-    linearized.jacobians[a] = Eigen::Map<const MatrixX>(in, rows, cols);
-    in += rows * cols;
-  }
-}
-
-std::vector<double> IncrementalSmoother::State::cachedLinearizations(
-    const std::vector<FactorId>& ids) const {
-  std::vector<double> saved;
-  for (FactorId id : ids) {
-    const auto begin =
-        linearization_cache.begin() + static_cast<std::ptrdiff_t>(factors[id].cached);
-    saved.insert(saved.end(), begin, begin + static_cast<std::ptrdiff_t>(factors[id].cached_size));
-  }
-  return saved;
-}
-
-void IncrementalSmoother::State::restoreCachedLinearizations(const std::vector<FactorId>& ids,
-                                                             const std::vector<double>& saved) {
-  auto from = saved.begin();
-  for (FactorId id : ids) {
-    const auto size = static_cast<std::ptrdiff_t>(factors[id].cached_size);
-    if (saved.end() - from < size) return;  // saving them failed part way
-    std::copy(from, from + size,
-              linearization_cache.begin() + static_cast<std::ptrdiff_t>(factors[id].cached));
-    from += size;
-  }
-}
-
 void IncrementalSmoother::State::accumulateFactor(FactorId id, double sign) {
   const FactorSlot& slot = factors[id];
-  if (sign < 0.0) {
-    loadCachedLinearization(id);
-  } else {
-    slot.factor->linearize(theta, linearized);
-    if (!allFinite(linearized)) {
-      throw NumericalError("IncrementalSmoother: factor " + std::to_string(id) + " on " +
-                           slot.factor->keys().front().toString() +
-                           " has a non-finite residual or Jacobian at the linearization point");
-    }
-    cacheLinearization(id);
+  slot.factor->linearize(theta, linearized);
+  if (!allFinite(linearized)) {
+    throw NumericalError("IncrementalSmoother: factor " + std::to_string(id) + " on " +
+                         slot.factor->keys().front().toString() +
+                         " has a non-finite residual or Jacobian at the linearization point");
   }
   const int* pos = factor_positions.data() + slot.begin;
   if (accumulateSixBySix(*this, pos, slot.count, sign)) return;

@@ -166,26 +166,21 @@ bool IncrementalSmoother::State::reorder(const std::vector<RelinearizationMove>&
   journaling = false;
   ++stamp;
   seeds.clear();
-  std::vector<FactorId> relinearized;
-  std::vector<double> old_linearizations;  // theirs, for a failure
   try {
     std::vector<int> moved;
     for (const RelinearizationMove& move : moves) moved.push_back(new_position[move.position]);
-    if (rebuild_H) {
-      for (FactorId id = 0; id < factors.size(); ++id) {
-        if (factors[id].factor) relinearized.push_back(id);
-      }
-    } else {
-      relinearized = factorsOn(moved);
-      for (FactorId id : relinearized) accumulateFactor(id, -1.0);
-    }
-    old_linearizations = cachedLinearizations(relinearized);
+    const std::vector<FactorId> relinearized =
+        rebuild_H ? std::vector<FactorId>{} : factorsOn(moved);
+    for (FactorId id : relinearized) accumulateFactor(id, -1.0);
     for (const RelinearizationMove& move : moves) {
       VarNode& node = nodes[new_position[move.position]];
       node.theta = retract(node.theta, move.delta.head(node.dim));
       theta.update(node.key, node.theta);
     }
     for (FactorId id : relinearized) accumulateFactor(id, +1.0);
+    for (FactorId id = 0; rebuild_H && id < factors.size(); ++id) {
+      if (factors[id].factor) accumulateFactor(id, +1.0);
+    }
     for (int p = 0; p < n; ++p) addSeed(p);
     refactor();
   } catch (...) {
@@ -202,7 +197,6 @@ bool IncrementalSmoother::State::reorder(const std::vector<RelinearizationMove>&
     }
     num_H_blocks = old_H;
     num_L_blocks = old_L;
-    restoreCachedLinearizations(relinearized, old_linearizations);
     for (int& slot : slot_of_row) slot = -1;
     return false;
   }

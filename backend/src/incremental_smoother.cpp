@@ -153,13 +153,6 @@ void beginJournal(IncrementalSmoother::State& s) {
   j.candidates = s.candidates;
   j.num_H_blocks = s.num_H_blocks;
   j.num_L_blocks = s.num_L_blocks;
-  j.cache_size = s.linearization_cache.size();
-  j.cache_saved.clear();
-  j.cache_values.clear();
-  if (++j.generation == 0) {  // wrapped: no factor may look saved in this update
-    std::fill(s.cache_stamp.begin(), s.cache_stamp.end(), 0);
-    j.generation = 1;
-  }
   s.journaling = true;
 }
 
@@ -195,11 +188,6 @@ void rollback(IncrementalSmoother::State& s) {
   s.candidates = j.candidates;
   s.num_H_blocks = j.num_H_blocks;
   s.num_L_blocks = j.num_L_blocks;
-  for (auto it = j.cache_saved.rbegin(); it != j.cache_saved.rend(); ++it) {
-    std::copy_n(j.cache_values.begin() + static_cast<std::ptrdiff_t>(it->saved), it->size,
-                s.linearization_cache.begin() + static_cast<std::ptrdiff_t>(it->cached));
-  }
-  s.linearization_cache.resize(j.cache_size);
   for (int i : s.acc_rows) {
     if (static_cast<std::size_t>(i) < s.slot_of_row.size()) s.slot_of_row[i] = -1;
   }

@@ -62,9 +62,6 @@ struct FactorSlot {
   FactorPtr factor;         // null once removed
   std::uint32_t begin = 0;  // into State::factor_positions
   std::uint32_t count = 0;
-  static constexpr std::size_t kNotCached = static_cast<std::size_t>(-1);
-  std::size_t cached = kNotCached;  // into State::linearization_cache
-  std::size_t cached_size = 0;
 };
 
 /// The parts of a node other than its column of L (and y), as before an update: what
@@ -131,15 +128,6 @@ struct Journal {
   std::vector<int> candidates;
   std::size_t num_H_blocks = 0;
   std::size_t num_L_blocks = 0;
-  std::size_t cache_size = 0;
-  std::uint32_t generation = 0;  // of this update, for State::cache_stamp
-  /// Cached linearizations overwritten in this update: `size` values at `cached` in the cache,
-  /// saved at `saved` in `cache_values`.
-  struct SavedLinearization {
-    std::size_t cached, saved, size;
-  };
-  std::vector<SavedLinearization> cache_saved;
-  std::vector<double> cache_values;
 };
 
 struct IncrementalSmoother::State {
@@ -150,11 +138,6 @@ struct IncrementalSmoother::State {
   Values theta;  // mirror of nodes[*].theta for Factor::linearize
   std::vector<FactorSlot> factors;
   std::vector<int> factor_positions;
-  /// Each factor's linearization at the current theta of its variables (residual, then each
-  /// Jacobian block, column-major), what accumulateFactor() added to H and b: taking the factor
-  /// out again (sign -1) reads it instead of linearizing at the old point once more.
-  std::vector<double> linearization_cache;
-  std::vector<std::uint32_t> cache_stamp;  // by factor: journal.generation when last saved
   std::size_t num_active_factors = 0;
   std::size_t update_count = 0;
   std::size_t next_serial = 0;
@@ -200,18 +183,8 @@ struct IncrementalSmoother::State {
   /// Grows the per-position arrays to the number of nodes.
   void resizeWorkspaces();
   /// Adds `sign` times the linearization of factor `id` at theta to H and b; marks its
-  /// variables as seeds. Throws NumericalError for a non-finite linearization. +1 linearizes
-  /// and caches the result; -1 subtracts the cached one (theta of the factor's variables must
-  /// not have moved since its last +1).
+  /// variables as seeds. Throws NumericalError for a non-finite linearization.
   void accumulateFactor(FactorId id, double sign);
-  /// Stores `linearized` as factor `id`'s cached linearization (journaled).
-  void cacheLinearization(FactorId id);
-  /// Loads factor `id`'s cached linearization into `linearized`.
-  void loadCachedLinearization(FactorId id);
-  /// The cached linearizations of `ids`, one after the other, and putting them back.
-  std::vector<double> cachedLinearizations(const std::vector<FactorId>& ids) const;
-  void restoreCachedLinearizations(const std::vector<FactorId>& ids,
-                                   const std::vector<double>& saved);
   /// The active factors on the variables at `positions`, each once.
   std::vector<FactorId> factorsOn(const std::vector<int>& positions);
   /// Marks position `j` as a variable whose column of H changed.

@@ -1,7 +1,7 @@
 // An allocation that fails inside an update (std::bad_alloc from any `new` of the update) leaves
 // the smoother as it was: the undo log counts a record only once it is complete. A twin that
 // never saw the failure stays bit-identical through later relinearizing updates, which would
-// not hold if a cached linearization or a node had been restored from a half-written record.
+// not hold if a node or a column had been restored from a half-written record.
 //
 // Its own executable: it replaces the global operator new with one that fails on demand.
 #include <gtest/gtest.h>

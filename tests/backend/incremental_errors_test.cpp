@@ -268,11 +268,10 @@ TEST(IncrementalSmoother, AFailedReorderIsNotRetriedAtEveryStep) {
   EXPECT_EQ(linearizations, 3);
 }
 
-// A failed update that had relinearized first: the cached linearizations it rewrote come back
-// with the linearization points. Taking a factor out later subtracts its cached linearization,
-// so a stale one would stay in H for good: a twin that never saw the failure must stay
-// bit-identical through later relinearizing updates.
-TEST(IncrementalSmoother, AFailedUpdateRestoresTheCachedLinearizations) {
+// A failed update that had relinearized first: every linearization point and every block of H
+// comes back, so a twin that never saw the failure stays bit-identical through later
+// relinearizing updates (which take each factor out at its restored point).
+TEST(IncrementalSmoother, AfterAFailedRelinearizingUpdateLaterUpdatesAreAsWithoutIt) {
   const auto g = testing::makeLoopGraph(40, 3);
   IncrementalSmootherParams params;
   params.relinearize_skip = 1;
@@ -300,8 +299,8 @@ TEST(IncrementalSmoother, AFailedUpdateRestoresTheCachedLinearizations) {
 }
 
 // The same for a reorder given up part way (its fragile factor throws after others were
-// relinearized): with a stale cached linearization the settled state would not be the optimum.
-TEST(IncrementalSmoother, AFailedReorderRestoresTheCachedLinearizations) {
+// relinearized): anything left of it in H or b would keep the settled state off the optimum.
+TEST(IncrementalSmoother, AfterAFailedReorderTheSmootherStillSettlesAtTheOptimum) {
   const auto g = testing::makeLoopGraph(40, 3);
   IncrementalSmootherParams params = reorderingSoon();
   params.relinearize_threshold = 1e-9;
