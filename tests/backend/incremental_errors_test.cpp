@@ -167,7 +167,7 @@ TEST(IncrementalSmoother, ForeignExceptionInAReorderLeavesItToTheStep) {
   IncrementalSmoother smoother(params);
   std::vector<FactorPtr> first = allButTheClosure(g);
   first.push_back(std::make_shared<FragilePrior>(Key(20), g.initial.at<SE3>(Key(20))));
-  smoother.update(first, g.initial);
+  const FactorId fragile = smoother.update(first, g.initial).new_factor_ids.back();
   const UpdateResult closing = smoother.update({g.factors.back()}, Values());
   EXPECT_FALSE(closing.reordered);
   EXPECT_EQ(closing.variables_relinearized, 0u);
@@ -182,6 +182,16 @@ TEST(IncrementalSmoother, ForeignExceptionInAReorderLeavesItToTheStep) {
     ASSERT_TRUE(smoother.estimate<SE3>(key).isApprox(before.at<SE3>(key), 0.0)) << key;
   }
   EXPECT_EQ(smoother.marginalCovariance(Key(39)), covariance);
+  // Anything the given-up reorder left in H or b would keep the settled state off the optimum.
+  smoother.update({}, Values(), {fragile});
+  for (int k = 0; k < 30; ++k) smoother.relinearizeAll();
+  LevenbergMarquardtParams lm;
+  lm.relative_error_tol = 1e-12;
+  lm.absolute_error_tol = 1e-14;
+  const Values optimum = optimizeLevenbergMarquardt(g.all(), g.initial, lm).values;
+  for (Key key : optimum.keys()) {
+    ASSERT_TRUE(smoother.estimate<SE3>(key).isApprox(optimum.at<SE3>(key), 1e-7)) << key;
+  }
 }
 
 // relinearizeAll() moves x20, whose fragile factor then throws: under the undo log, so the
@@ -295,30 +305,6 @@ TEST(IncrementalSmoother, AfterAFailedRelinearizingUpdateLaterUpdatesAreAsWithou
   EXPECT_EQ(failed.error(), twin.error());
   for (Key key : twin.estimate().keys()) {
     ASSERT_TRUE(failed.estimate<SE3>(key).isApprox(twin.estimate<SE3>(key), 0.0)) << key;
-  }
-}
-
-// The same for a reorder given up part way (its fragile factor throws after others were
-// relinearized): anything left of it in H or b would keep the settled state off the optimum.
-TEST(IncrementalSmoother, AfterAFailedReorderTheSmootherStillSettlesAtTheOptimum) {
-  const auto g = testing::makeLoopGraph(40, 3);
-  IncrementalSmootherParams params = reorderingSoon();
-  params.relinearize_threshold = 1e-9;
-  IncrementalSmoother smoother(params);
-  std::vector<FactorPtr> first = allButTheClosure(g);
-  first.push_back(std::make_shared<FragilePrior>(Key(20), g.initial.at<SE3>(Key(20))));
-  const FactorId fragile = smoother.update(first, g.initial).new_factor_ids.back();
-  ASSERT_FALSE(smoother.update({g.factors.back()}, Values()).reordered);
-  EXPECT_THROW(smoother.update({}, Values()), std::domain_error);
-  smoother.update({}, Values(), {fragile});
-  for (int k = 0; k < 30; ++k) smoother.relinearizeAll();
-  LevenbergMarquardtParams lm;
-  lm.relative_error_tol = 1e-12;
-  lm.absolute_error_tol = 1e-14;
-  const FactorGraph graph = g.all();
-  const Values optimum = optimizeLevenbergMarquardt(graph, g.initial, lm).values;
-  for (Key key : optimum.keys()) {
-    ASSERT_TRUE(smoother.estimate<SE3>(key).isApprox(optimum.at<SE3>(key), 1e-7)) << key;
   }
 }
 

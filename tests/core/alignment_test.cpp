@@ -19,10 +19,12 @@ std::vector<Vector3> randomPoints(std::mt19937& rng, int n, double half_extent) 
   return points;
 }
 
-std::vector<Vector3> transformed(const SE3& T_a_b, const std::vector<Vector3>& p_b) {
-  std::vector<Vector3> p_a;
-  for (const Vector3& p : p_b) p_a.push_back(T_a_b * p);
-  return p_a;
+/// Points or poses of frame b, in frame a.
+template <class T>
+std::vector<T> transformed(const SE3& T_a_b, const std::vector<T>& x_b) {
+  std::vector<T> x_a;
+  for (const T& x : x_b) x_a.push_back(T_a_b * x);
+  return x_a;
 }
 
 TEST(AlignRigidTest, RecoversRandomTransformsExactly) {
@@ -101,12 +103,6 @@ TEST(AlignRigidTest, BadInputsThrow) {
   EXPECT_THROW(lcl::alignRigid(three, with_nan), lcl::NumericalError);
 }
 
-std::vector<SE3> transformedPoses(const SE3& T_a_b, const std::vector<SE3>& T_b) {
-  std::vector<SE3> T_a;
-  for (const SE3& T : T_b) T_a.push_back(T_a_b * T);
-  return T_a;
-}
-
 // A car on a straight road, or standing still: the positions fix at most the road's direction,
 // and the orientations the rest.
 TEST(AlignRigidTest, PosesOnOneLineOrAtOnePointTakeTheRotationFromTheirOrientations) {
@@ -119,7 +115,7 @@ TEST(AlignRigidTest, PosesOnOneLineOrAtOnePointTakeTheRotationFromTheirOrientati
     at_a_point.push_back(SE3(turned.rotation(), Vector3(3.0, -2.0, 1.0)));
   }
   for (const auto& T_b : {on_a_line, at_a_point}) {
-    const SE3 estimate = lcl::alignRigid(transformedPoses(T_a_b, T_b), T_b);
+    const SE3 estimate = lcl::alignRigid(transformed(T_a_b, T_b), T_b);
     EXPECT_TRUE(estimate.isApprox(T_a_b, 1e-9)) << estimate << " vs " << T_a_b;
   }
   // Elsewhere the positions alone decide, as the point version does.
@@ -129,7 +125,7 @@ TEST(AlignRigidTest, PosesOnOneLineOrAtOnePointTakeTheRotationFromTheirOrientati
   }
   std::vector<Vector3> p_spread;
   for (const SE3& T : spread) p_spread.push_back(T.translation());
-  std::vector<SE3> moved = transformedPoses(T_a_b, spread);
+  std::vector<SE3> moved = transformed(T_a_b, spread);
   for (SE3& T : moved) T = T * SE3::Exp((lcl::Vector6() << 0.1, 0, 0, 0, 0, 0).finished());
   EXPECT_TRUE(lcl::alignRigid(moved, spread)
                   .isApprox(lcl::alignRigid(transformed(T_a_b, p_spread), p_spread), 1e-12));
