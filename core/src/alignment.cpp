@@ -47,13 +47,11 @@ SE3 kabsch(const std::vector<Vector3>& p_a, const std::vector<Vector3>& p_b,
     H += weight(k) * (p_b[k] - mean_b) * (p_a[k] - mean_a).transpose();
   }
   if (R_b_a_sum) {
-    // Positions on one line (or at one point) leave the rotation about it free: the second
-    // singular value is then rounding. The orientations, weighted 1e-6 of the positions' first
-    // singular value, fill the free directions and barely move the determined ones.
-    const Vector3 sigma = Eigen::JacobiSVD<Matrix3>(H).singularValues();
-    if (sigma(1) <= 1e-9 * sigma(0)) {
-      H += (sigma(0) > 0.0 ? 1e-6 * sigma(0) / static_cast<double>(n) : 1.0) * *R_b_a_sum;
-    }
+    // The orientations as a tie-breaker, weighted 1e-6 of the positions' spread: they decide
+    // the directions the positions leave free or nearly so (a straight drive's roll, a robot
+    // standing still) and turn the well-determined ones by about 1e-6 rad at most.
+    const double spread = H.norm();
+    H += (spread > 0.0 ? 1e-6 * spread / static_cast<double>(n) : 1.0) * *R_b_a_sum;
   }
   const Eigen::JacobiSVD<Matrix3> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Matrix3 D = Matrix3::Identity();

@@ -118,7 +118,27 @@ TEST(AlignRigidTest, PosesOnOneLineOrAtOnePointTakeTheRotationFromTheirOrientati
     const SE3 estimate = lcl::alignRigid(transformed(T_a_b, T_b), T_b);
     EXPECT_TRUE(estimate.isApprox(T_a_b, 1e-9)) << estimate << " vs " << T_a_b;
   }
-  // Elsewhere the positions alone decide, as the point version does.
+  // A straight drive with 5 cm of independent lateral noise in each: the orientations hold
+  // the roll to 0.04 rad, where the position-only fit takes it from the noise (2.4 rad off).
+  std::normal_distribution<double> noise(0.0, 0.05);
+  std::vector<SE3> noisy_b, noisy_a;
+  for (int k = 0; k < 200; ++k) {
+    const SE3 turned = lcl::testing::randomPose(rng, 0.0, 0.3);
+    noisy_b.push_back(SE3(turned.rotation(), Vector3(1.0 * k, noise(rng), noise(rng))));
+    const SE3 b_elsewhere(turned.rotation(), Vector3(1.0 * k, noise(rng), noise(rng)));
+    noisy_a.push_back(T_a_b * b_elsewhere);  // the same orientation, other lateral noise
+  }
+  const SE3 noisy_fit = lcl::alignRigid(noisy_a, noisy_b);
+  EXPECT_LT(noisy_fit.rotation().between(T_a_b.rotation()).angle(), 0.1) << noisy_fit;
+  std::vector<Vector3> p_noisy_a, p_noisy_b;
+  for (int k = 0; k < 200; ++k) {
+    p_noisy_a.push_back(noisy_a[k].translation());
+    p_noisy_b.push_back(noisy_b[k].translation());
+  }
+  const SE3 positions_only = lcl::alignRigid(p_noisy_a, p_noisy_b);
+  EXPECT_GT(positions_only.rotation().between(T_a_b.rotation()).angle(), 1.0);  // the noise's
+  // Elsewhere the positions decide, as in the point version: tilted orientations move the
+  // result by about 1e-6 only.
   std::vector<SE3> spread;
   for (const Vector3& p : randomPoints(rng, 20, 10.0)) {
     spread.push_back(SE3(lcl::testing::randomPose(rng, 0.0, 3.0).rotation(), p));
@@ -128,7 +148,7 @@ TEST(AlignRigidTest, PosesOnOneLineOrAtOnePointTakeTheRotationFromTheirOrientati
   std::vector<SE3> moved = transformed(T_a_b, spread);
   for (SE3& T : moved) T = T * SE3::Exp((lcl::Vector6() << 0.1, 0, 0, 0, 0, 0).finished());
   EXPECT_TRUE(lcl::alignRigid(moved, spread)
-                  .isApprox(lcl::alignRigid(transformed(T_a_b, p_spread), p_spread), 1e-12));
+                  .isApprox(lcl::alignRigid(transformed(T_a_b, p_spread), p_spread), 1e-5));
   EXPECT_THROW(lcl::alignRigid(moved, std::vector<SE3>(spread.begin(), spread.end() - 1)),
                lcl::InvalidArgument);
 }

@@ -16,10 +16,10 @@ namespace lcl {
 SE3 alignRigid(const std::vector<Vector3>& p_a, const std::vector<Vector3>& p_b,
                const std::vector<double>* weights = nullptr);
 
-/// The same alignment of the poses' positions, `T_a_b` with `p_a[k] ≈ T_a_b p_b[k]`, except where
-/// the positions leave the rotation undetermined (all at one place, or on one line): there the
-/// orientations decide it, `R_a[k] ≈ R_a_b R_b[k]` in the least-squares (chordal) sense, with
-/// the positions still deciding every direction they determine.
+/// The same alignment of the poses' positions, `T_a_b` with `p_a[k] ≈ T_a_b p_b[k]`, with the
+/// orientations (`R_a[k] ≈ R_a_b R_b[k]`, chordal) weighted 1e-6 of the positions' spread as a
+/// tie-breaker: they decide the rotation where the positions leave it free or nearly so (all
+/// at one place, or on a line, with noise) and move it elsewhere by about 1e-6 rad at most.
 SE3 alignRigid(const std::vector<SE3>& T_a, const std::vector<SE3>& T_b);
 
 }  // namespace lcl
