@@ -153,13 +153,15 @@ struct IncrementalSmoother::State {
       IncrementalSmootherParams::Reordering::kConstrainedColamd;
   int reorderings_until_comparison = 0;
 
-  // Undo log and per-update marks (stamps avoid O(n) clears).
+  // Undo log and per-update marks (stamps avoid O(n) clears). 64 bits: a few stamps per update
+  // would wrap 32 bits within months of a 100 Hz localization service, and a mark left from
+  // 2^32 steps before would then look current.
   Journal journal;
   bool journaling = false;
-  std::uint32_t stamp = 1;
-  std::vector<std::uint32_t> journal_stamp, column_stamp, seed_stamp, solve_stamp, plan_stamp;
-  std::vector<std::uint32_t> factor_stamp;  // marks of factorsOn(), apart from `stamp`
-  std::uint32_t factor_mark = 0;
+  std::uint64_t stamp = 1;
+  std::vector<std::uint64_t> journal_stamp, column_stamp, seed_stamp, solve_stamp, plan_stamp;
+  std::vector<std::uint64_t> factor_stamp;  // marks of factorsOn(), apart from `stamp`
+  std::uint64_t factor_mark = 0;
 
   // Workspaces, kept between updates so that steady state does not allocate.
   LinearizedFactor linearized;
