@@ -149,6 +149,11 @@ void IncrementalSmoother::State::accumulateFactor(FactorId id, double sign) {
                          slot.factor->keys().front().toString() +
                          " has a non-finite residual or Jacobian at the linearization point");
   }
+  accumulateLinearized(id, sign);
+}
+
+void IncrementalSmoother::State::accumulateLinearized(FactorId id, double sign) {
+  const FactorSlot& slot = factors[id];
   const int* pos = factor_positions.data() + slot.begin;
   if (accumulateSixBySix(*this, pos, slot.count, sign)) return;
   for (std::uint32_t a = 0; a < slot.count; ++a) {

@@ -104,8 +104,6 @@ void validateUpdate(const IncrementalSmoother::State& s, const std::vector<Facto
                             " is listed twice for removal");
     }
   }
-  Values local;
-  LinearizedFactor lin;
   for (std::size_t f = 0; f < new_factors.size(); ++f) {
     if (!new_factors[f]) {
       throw InvalidArgument("IncrementalSmoother::update: new factor " + std::to_string(f) +
@@ -114,28 +112,19 @@ void validateUpdate(const IncrementalSmoother::State& s, const std::vector<Facto
     const Factor& factor = *new_factors[f];
     const KeyVector& keys = factor.keys();
     if (keys.empty()) throw InvalidArgument(factorName(f, factor) + " has no keys");
-    local = Values();
-    for (Key key : keys) {
-      if (local.exists(key)) throw InvalidArgument(factorName(f, factor) + " repeats a key");
-      if (new_values.exists(key)) {
-        local.insert(key, new_values.valueAt(key));
-      } else if (s.theta.exists(key)) {
-        local.insert(key, s.theta.valueAt(key));
-      } else {
+    for (std::size_t k = 0; k < keys.size(); ++k) {
+      if (std::find(keys.begin(), keys.begin() + k, keys[k]) != keys.begin() + k) {
+        throw InvalidArgument(factorName(f, factor) + " repeats a key");
+      }
+      if (!new_values.exists(keys[k]) && !s.position.count(keys[k])) {
         throw KeyNotFound("IncrementalSmoother::update: " + factorName(f, factor) + ": variable " +
-                          key.toString() +
+                          keys[k].toString() +
                           " has no value (neither in the smoother nor in new_values)");
       }
     }
-    factor.linearize(local, lin);                 // throws TypeMismatch for a wrong variable type
-    checkLinearizationShape(factor, local, lin);  // the blocks go into fixed 6x6 storage
-    bool finite = lin.residual.allFinite();
-    for (const MatrixX& J : lin.jacobians) finite = finite && J.allFinite();
-    if (!finite) {
-      throw NumericalError("IncrementalSmoother::update: " + factorName(f, factor) +
-                           " has a non-finite residual or Jacobian (measurement or noise model?)");
-    }
   }
+  // A new factor's linearization (its type, shape and finiteness) is checked where it is
+  // first made, in addFactor(): a failure there rolls the update back like any other.
 }
 
 void beginJournal(IncrementalSmoother::State& s) {
@@ -297,7 +286,26 @@ bool chooseRankUpdates(IncrementalSmoother::State& s, const std::vector<FactorPt
   return false;
 }
 
-FactorId addFactor(IncrementalSmoother::State& s, const FactorPtr& factor) {
+/// Linearizes new factor number `index` of the update (factor id `id`) at theta into
+/// s.linearized, checking what validateUpdate() could not without linearizing it.
+void linearizeNewFactor(IncrementalSmoother::State& s, FactorId id, std::size_t index) {
+  const FactorSlot& slot = s.factors[id];
+  const Factor& factor = *slot.factor;
+  factor.linearize(s.theta, s.linearized);  // throws TypeMismatch for a wrong variable type
+  std::vector<int> tangent_dims(slot.count);
+  for (std::uint32_t a = 0; a < slot.count; ++a) {
+    tangent_dims[a] = s.nodes[s.factor_positions[slot.begin + a]].dim;
+  }
+  checkLinearizationShape(factor, tangent_dims, s.linearized);  // blocks go into 6x6 storage
+  bool finite = s.linearized.residual.allFinite();
+  for (const MatrixX& J : s.linearized.jacobians) finite = finite && J.allFinite();
+  if (!finite) {
+    throw NumericalError("IncrementalSmoother::update: " + factorName(index, factor) +
+                         " has a non-finite residual or Jacobian (measurement or noise model?)");
+  }
+}
+
+FactorId addFactor(IncrementalSmoother::State& s, const FactorPtr& factor, std::size_t index) {
   const FactorId id = s.factors.size();
   FactorSlot slot;
   slot.factor = factor;
@@ -311,7 +319,8 @@ FactorId addFactor(IncrementalSmoother::State& s, const FactorPtr& factor) {
   s.factors.push_back(slot);
   ++s.num_active_factors;
   const std::size_t seeds_before = s.seeds.size();
-  s.accumulateFactor(id, +1.0);
+  linearizeNewFactor(s, id, index);
+  s.accumulateLinearized(id, +1.0);
   if (s.rank_mode && s.rankUpdate(s.factor_positions.data() + slot.begin, slot.count)) {
     // The columns of pre-existing variables are up to date: refactor() need not see them.
     const auto first_new = static_cast<int>(s.journal.num_nodes);
@@ -352,8 +361,8 @@ UpdateResult runUpdate(IncrementalSmoother::State& s, const std::vector<FactorPt
       for (const RelinearizationMove& move : moves) moved.push_back(move.position);
     }
     s.rank_mode = chooseRankUpdates(s, new_factors, factors_to_remove.empty() && moved.empty());
-    for (const FactorPtr& factor : new_factors) {
-      result.new_factor_ids.push_back(addFactor(s, factor));
+    for (std::size_t f = 0; f < new_factors.size(); ++f) {
+      result.new_factor_ids.push_back(addFactor(s, new_factors[f], f));
     }
     s.refactor();
     // The changed columns: every pre-existing one rewritten (journaled) and every new one.

@@ -187,6 +187,8 @@ struct IncrementalSmoother::State {
   /// Adds `sign` times the linearization of factor `id` at theta to H and b; marks its
   /// variables as seeds. Throws NumericalError for a non-finite linearization.
   void accumulateFactor(FactorId id, double sign);
+  /// accumulateFactor() with factor `id`'s linearization already in `linearized`.
+  void accumulateLinearized(FactorId id, double sign);
   /// The active factors on the variables at `positions`, each once.
   std::vector<FactorId> factorsOn(const std::vector<int>& positions);
   /// Marks position `j` as a variable whose column of H changed.

@@ -238,7 +238,7 @@ class CountingPrior final : public Factor {
 
 TEST(IncrementalSmoother, AReorderRelinearizesOnlyTheFactorsOfMovedVariables) {
   // Without removed factors a reorder permutes H: the prior on x0, which does not move, is
-  // linearized by the update's check and its accumulation only.
+  // linearized once only, when it is added.
   const auto g = testing::makeLoopGraph(40, 3);
   IncrementalSmoother smoother(reorderingSoon());
   int linearizations = 0;
@@ -247,23 +247,23 @@ TEST(IncrementalSmoother, AReorderRelinearizesOnlyTheFactorsOfMovedVariables) {
       std::make_shared<CountingPrior>(Key(0), g.initial.at<SE3>(Key(0)), &linearizations, 100));
   smoother.update(first, g.initial);
   ASSERT_TRUE(smoother.update({g.factors.back()}, Values()).reordered);
-  EXPECT_EQ(linearizations, 2);
+  EXPECT_EQ(linearizations, 1);
 }
 
 TEST(IncrementalSmoother, AFailedReorderIsNotRetriedAtEveryStep) {
   // A removed factor makes the reorder rebuild H from every factor, and the prior on x0
-  // throws at its third linearization (the first two: the update's check and accumulation).
+  // throws at its second linearization (the first: when it was added).
   const auto g = testing::makeLoopGraph(40, 3);
   IncrementalSmoother smoother(reorderingSoon());
   int linearizations = 0;
   std::vector<FactorPtr> first = allButTheClosure(g);
   first.push_back(std::make_shared<PriorFactor>(Key(39), g.initial.at<SE3>(Key(39)), kOdo));
   first.push_back(
-      std::make_shared<CountingPrior>(Key(0), g.initial.at<SE3>(Key(0)), &linearizations, 3));
+      std::make_shared<CountingPrior>(Key(0), g.initial.at<SE3>(Key(0)), &linearizations, 2));
   const FactorId spare = smoother.update(first, g.initial).new_factor_ids.end()[-2];
   const UpdateResult closing = smoother.update({g.factors.back()}, Values(), {spare});
   EXPECT_FALSE(closing.reordered);
-  ASSERT_EQ(linearizations, 3);  // one rebuild tried and given up
+  ASSERT_EQ(linearizations, 2);  // one rebuild tried and given up
   // Odometry alone barely grows the fill: three more steps, and no new rebuild.
   SE3 last = g.initial.at<SE3>(Key(39));
   const SE3 step = SE3::Exp((Vector6() << 0, 0, 0.01, 1, 0, 0).finished());
@@ -275,7 +275,7 @@ TEST(IncrementalSmoother, AFailedReorderIsNotRetriedAtEveryStep) {
         smoother.update({std::make_shared<BetweenFactor>(Key(i - 1), Key(i), step, kOdo)}, next)
             .reordered);
   }
-  EXPECT_EQ(linearizations, 3);
+  EXPECT_EQ(linearizations, 2);
 }
 
 // A failed update that had relinearized first: every linearization point and every block of H
@@ -290,11 +290,11 @@ TEST(IncrementalSmoother, AfterAFailedRelinearizingUpdateLaterUpdatesAreAsWithou
   for (IncrementalSmoother* smoother : {&failed, &twin, &probe}) {
     smoother->update(g.anchorsThenFactors(), g.initial);
   }
-  // Accepted by the update's check (its first linearization), it throws when it is added,
+  // It passes the update's checks (which do not linearize) and throws when it is added,
   // after the step moved every variable and relinearized every factor.
   int linearizations = 0;
   const auto throwing =
-      std::make_shared<CountingPrior>(Key(5), g.initial.at<SE3>(Key(5)), &linearizations, 2);
+      std::make_shared<CountingPrior>(Key(5), g.initial.at<SE3>(Key(5)), &linearizations, 1);
   // The step the failed update takes too:
   ASSERT_GT(probe.update({}, Values()).variables_relinearized, 30u);
   EXPECT_THROW(failed.update({throwing}, Values()), std::domain_error);
