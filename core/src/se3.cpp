@@ -12,6 +12,28 @@ constexpr double kSmallAngle = 1e-2;
 Vector3 rotationPart(const Vector6& xi) { return xi.head<3>(); }
 Vector3 translationPart(const Vector6& xi) { return xi.tail<3>(); }
 
+/// Jr^-1(xi) below kSmallAngle from its series sum_n B_n ad^n / n! (B_1 = +1/2) to ad^6, with
+/// ad = [[W, 0], [V, W]], W = hat(omega), V = hat(v): the ad^8 term is below 1e-19 (1 + |v|)
+/// there. Diagonal blocks I + W/2 + a W^2; the lower left V/2 + a P + b W P W, where
+/// P = W V + V W = v omega^T + omega v^T - 2 (omega.v) I and W P W = -2 (omega.v) W^2 (from
+/// W^3 = -theta^2 W and W V W = -(omega.v) W). No 3x3 product, against nine for -Jr^-1 Q Jr^-1.
+Matrix6 rightJacobianInverseSeries(const Vector3& omega, const Vector3& v) {
+  const double t2 = omega.squaredNorm();
+  const double a = 1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0;
+  const double b = -1.0 / 720.0 - t2 / 15120.0;
+  const double omega_v = omega.dot(v);
+  const Matrix3 W = SO3::hat(omega);
+  const Matrix3 W2 = omega * omega.transpose() - t2 * Matrix3::Identity();
+  const Matrix3 P =
+      v * omega.transpose() + omega * v.transpose() - 2.0 * omega_v * Matrix3::Identity();
+  Matrix6 J;
+  J.topLeftCorner<3, 3>() = Matrix3::Identity() + 0.5 * W + a * W2;
+  J.topRightCorner<3, 3>().setZero();
+  J.bottomLeftCorner<3, 3>() = 0.5 * SO3::hat(v) + a * P - 2.0 * b * omega_v * W2;
+  J.bottomRightCorner<3, 3>() = J.topLeftCorner<3, 3>();
+  return J;
+}
+
 }  // namespace
 
 SE3 SE3::fromMatrix(const Matrix4& T) {
@@ -110,6 +132,9 @@ Matrix6 SE3::rightJacobian(const Vector6& xi) {
 
 Matrix6 SE3::rightJacobianInverse(const Vector6& xi) {
   const Vector3 omega = rotationPart(xi);
+  if (omega.squaredNorm() < kSmallAngle * kSmallAngle) {
+    return rightJacobianInverseSeries(omega, translationPart(xi));
+  }
   const Matrix3 Jr_inv = SO3::rightJacobianInverse(omega);
   const Matrix3 Q = leftJacobianQ(-omega, -translationPart(xi));
   Matrix6 J;

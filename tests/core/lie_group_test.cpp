@@ -93,6 +93,82 @@ TYPED_TEST(LieGroupTest, RandomNearPi) {
   }
 }
 
+// Below 1e-2 rad SE3's Jr^-1 is a series of its own (se3.cpp); these exercise it with
+// translations up to 100 m.
+TYPED_TEST(LieGroupTest, RandomSmallRotations) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < kRandomTrials; ++trial) {
+    const double angle = std::pow(10.0, -2.0 - 6.0 * trial / kRandomTrials);  // 1e-2 .. 1e-8
+    const SE3 T(lcl::testing::randomRotation(rng, angle), lcl::testing::randomVector<3>(rng, 100));
+    this->checkAll(GroupSampler<TypeParam>::fromPose(T), rng, "trial " + std::to_string(trial));
+  }
+}
+
+// Jr^-1(xi) = sum_n B_n ad(xi)^n / n! (B_1 = +1/2) summed to n = 16 in long double: a
+// reference independent of se3.cpp's closed form and of its series.
+lcl::Matrix6 rightJacobianInverseReference(const Vector6& xi) {
+  using Matrix6L = Eigen::Matrix<long double, 6, 6>;
+  const auto hat = [](const Vector3& w) {
+    Eigen::Matrix<long double, 3, 3> W;
+    W << 0, -w.z(), w.y(), w.z(), 0, -w.x(), -w.y(), w.x(), 0;
+    return W;
+  };
+  Matrix6L ad = Matrix6L::Zero();
+  ad.topLeftCorner<3, 3>() = ad.bottomRightCorner<3, 3>() = hat(xi.head<3>());
+  ad.bottomLeftCorner<3, 3>() = hat(xi.tail<3>());
+  // B_n / n! for n = 0..16 (odd n > 1 vanish).
+  const long double coefficients[17] = {1.0L,
+                                        0.5L,
+                                        1.0L / 12,
+                                        0,
+                                        -1.0L / 720,
+                                        0,
+                                        1.0L / 30240,
+                                        0,
+                                        -1.0L / 1209600,
+                                        0,
+                                        1.0L / 47900160,
+                                        0,
+                                        -691.0L / 1307674368000.0L,
+                                        0,
+                                        1.0L / 74724249600.0L,
+                                        0,
+                                        -3617.0L / 10670622842880000.0L};
+  Matrix6L power = Matrix6L::Identity(), sum = Matrix6L::Zero();
+  for (const long double c : coefficients) {
+    sum += c * power;
+    power = power * ad;
+  }
+  return sum.cast<double>();
+}
+
+TEST(SE3Test, RightJacobianInverseMatchesItsSeriesAtSmallAngles) {
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 100; ++trial) {
+    const double angle = 0.99e-2 * std::pow(10.0, -8.0 * trial / 100);  // the series' range
+    Vector6 xi;
+    xi << angle * lcl::testing::randomVector<3>(rng, 1.0).normalized(),
+        lcl::testing::randomVector<3>(rng, 100.0);
+    EXPECT_TRUE(lcl::testing::matricesNear(SE3::rightJacobianInverse(xi),
+                                           rightJacobianInverseReference(xi), 1e-14,
+                                           "Jr^-1 against its long-double series"))
+        << "angle " << angle;
+  }
+  // Where the series hands over to the closed form, the two agree to the closed form's own
+  // cancellation error (its 1 - cos and theta - sin terms: up to 1.6e-10 with |v| = 100 m,
+  // against the reference too).
+  for (int trial = 0; trial < 50; ++trial) {
+    const Vector3 axis = lcl::testing::randomVector<3>(rng, 1.0).normalized();
+    const Vector3 v = lcl::testing::randomVector<3>(rng, 100.0);
+    Vector6 below, above;
+    below << (1e-2 * (1 - 1e-12)) * axis, v;
+    above << (1e-2 * (1 + 1e-12)) * axis, v;
+    EXPECT_TRUE(lcl::testing::matricesNear(SE3::rightJacobianInverse(below),
+                                           SE3::rightJacobianInverse(above), 1e-9,
+                                           "Jr^-1 either side of 1e-2 rad"));
+  }
+}
+
 TYPED_TEST(LieGroupTest, IdentityHasZeroLogAndIdentityJacobians) {
   using G = TypeParam;
   using Jac = lcl::testing::JacobianOf<G>;
