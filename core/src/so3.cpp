@@ -109,6 +109,7 @@ SO3 SO3::between(const SO3& other, Matrix3* J_out_this, Matrix3* J_out_other) co
 }
 
 Vector3 SO3::act(const Vector3& p, Matrix3* J_out_this, Matrix3* J_out_p) const {
+  if (!J_out_this && !J_out_p) return q_ * p;  // Eigen's quaternion rotation, no matrix
   const Matrix3 R = matrix();
   if (J_out_this) *J_out_this = -R * hat(p);
   if (J_out_p) *J_out_p = R;
