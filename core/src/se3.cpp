@@ -68,7 +68,8 @@ SE3 SE3::compose(const SE3& other, Matrix6* J_out_this, Matrix6* J_out_other) co
 }
 
 SE3 SE3::between(const SE3& other, Matrix6* J_out_this, Matrix6* J_out_other) const {
-  const SE3 result = inverse().compose(other);
+  const SO3 R_inv = R_.inverse();
+  const SE3 result(R_inv * other.R_, R_inv * (other.t_ - t_));  // this^-1 * other, one rotation
   if (J_out_this) *J_out_this = -result.inverse().Adjoint();
   if (J_out_other) J_out_other->setIdentity();
   return result;
