@@ -42,6 +42,13 @@ MatrixX upperCholesky(const MatrixX& A, const char* what) {
 NoiseModel NoiseModel::FromCovariance(const MatrixX& covariance) {
   checkSquareFinite(covariance, "covariance");
   checkSymmetric(covariance, "covariance");
+  const VectorX variances = covariance.diagonal();
+  if (covariance.isApprox(MatrixX(variances.asDiagonal()), 0.0)) {  // exactly diagonal
+    if (!(variances.minCoeff() > 0.0)) {
+      throw NumericalError("NoiseModel: covariance is not positive definite");
+    }
+    return NoiseModel(variances.cwiseSqrt().cwiseInverse().asDiagonal());
+  }
   // Σ = L L^T  =>  Σ^-1 = L^-T L^-1, so R = L^-1 (lower); re-triangularize through the
   // information matrix to keep R upper-triangular.
   const Eigen::LLT<MatrixX> llt(covariance);
