@@ -471,7 +471,10 @@ void Hypothesis::throwNoAnchor() const {
                                     std::to_string(anchor_samples_taken) + " SCR samples had " +
                                     std::to_string(a.min_inliers) + " that agree within " +
                                     numberForMessage(a.translation_tol_m) + " m and " +
-                                    numberForMessage(a.rotation_tol_rad) + " rad";
+                                    numberForMessage(a.rotation_tol_rad) +
+                                    " rad (SCR poses of another body than the SLAM poses do "
+                                    "that: give, or check, the extrinsic between them, lcl "
+                                    "fuse --body-extrinsic)";
   throw Error("FusionPipeline: no anchor for the world frame over " + std::to_string(slam.size()) +
               " frames: " + why +
               "; try the ground-truth first pose (AnchorMode::kGroundTruthFirst, lcl fuse "

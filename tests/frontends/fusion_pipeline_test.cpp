@@ -492,7 +492,7 @@ TEST(FusionPipeline, NoAnchorSaysWhy) {
       c, [](std::size_t) { return true; },
       [](std::size_t i) { return SE3(SO3(), Vector3(100.0 * static_cast<double>(i), 0.0, 0.0)); });
   EXPECT_NE(scattered.find("no 8 consecutive of its 40 SCR samples had 4 that agree within 3 m "
-                           "and 0.15 rad"),
+                           "and 0.15 rad (SCR poses of another body"),
             std::string::npos)
       << scattered;
 }
