@@ -31,12 +31,16 @@ sanitize: deps
 format-check: deps
 	@clang-format --dry-run --Werror $(FORMAT_FILES) && echo "format-check: $(words $(FORMAT_FILES)) files formatted"
 
-# Installs the package and builds a tiny project that uses find_package(lcl).
+# Installs the package and builds a tiny project that uses find_package(lcl), with the default
+# flags and with -march=native (lcl pins Eigen's alignment for its users: core/CMakeLists.txt).
 consumer: build
 	@cmake --install $(BUILD) --prefix $(BUILD)/install >/dev/null
-	@cmake -S tests/consumer -B $(BUILD)/consumer -G Ninja -DCMAKE_PREFIX_PATH=$(CURDIR)/$(BUILD)/install >/dev/null
-	@cmake --build $(BUILD)/consumer >/dev/null
-	@$(BUILD)/consumer/lcl_consumer data/cases/demo
+	@for flags in "" "-march=native"; do \
+	  dir=$(BUILD)/consumer$${flags:+-native}; \
+	  cmake -S tests/consumer -B $$dir -G Ninja -DCMAKE_PREFIX_PATH=$(CURDIR)/$(BUILD)/install \
+	    -DCMAKE_CXX_FLAGS="$$flags" >/dev/null && cmake --build $$dir >/dev/null && \
+	  echo "consumer built with CXXFLAGS='$$flags':" && $$dir/lcl_consumer data/cases/demo || exit 1; \
+	done
 
 test: format-check unit-tests consumer sanitize
 

@@ -1,11 +1,18 @@
 // Builds against the installed lcl package as a user would: a round trip through the core API,
-// and the fusion of docs/fusion.md ("From C++") on a case given as argv[1] (a directory with
-// slam.tum, scr.tum and gt.tum).
+// the README's pose graph solved by Levenberg-Marquardt, and the fusion of docs/fusion.md ("From
+// C++") on a case given as argv[1] (a directory with slam.tum, scr.tum and gt.tum). `make
+// consumer` builds it twice, the second time with -march=native: lcl's objects must keep one
+// layout whatever the user's flags.
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
+#include "lcl/backend/factor_graph.hpp"
+#include "lcl/backend/levenberg_marquardt.hpp"
 #include "lcl/core/se3.hpp"
 #include "lcl/eval/metrics.hpp"
+#include "lcl/factors/between_factor.hpp"
+#include "lcl/factors/prior_factor.hpp"
 #include "lcl/frontends/fusion_pipeline.hpp"
 #include "lcl/frontends/scr_frames.hpp"
 #include "lcl/frontends/strategies/strategy_config.hpp"
@@ -19,6 +26,32 @@ int main(int argc, char** argv) {
   const double error = (T_a_b.Log() - xi).norm();
   std::printf("lcl consumer: installed package found, Exp/Log round trip error %.3g\n", error);
   if (error > 1e-12) return 1;
+
+  // A ring of 12 poses with exact odometry and one loop closure, from a perturbed start.
+  using lcl::symbols::X;
+  lcl::backend::FactorGraph graph;
+  const auto noise = lcl::NoiseModel::Diagonal(
+      (lcl::Vector6() << 0.002, 0.002, 0.002, 0.02, 0.02, 0.02).finished());  // [omega; v]
+  const lcl::SE3 T_step =
+      lcl::SE3::Exp((lcl::Vector6() << 0, 0, 0.5235987755982988, 2, 0, 0).finished());
+  graph.emplace<lcl::PriorFactor>(X(0), lcl::SE3(), lcl::NoiseModel::Isotropic(6, 1e-3));
+  lcl::Values initial;
+  lcl::SE3 T_world_body;
+  for (int i = 0; i < 12; ++i) {
+    graph.emplace<lcl::BetweenFactor>(X(i), X((i + 1) % 12), T_step, noise);
+    initial.insert(X(i), T_world_body * lcl::SE3::Exp(lcl::Vector6::Constant(0.01 * i)));
+    T_world_body = T_world_body * T_step;
+  }
+  const lcl::Values optimized = lcl::backend::optimizeLevenbergMarquardt(graph, initial).values;
+  double pose_error = 0.0;
+  T_world_body = lcl::SE3();
+  for (int i = 0; i < 12; ++i) {
+    pose_error =
+        std::max(pose_error, T_world_body.between(optimized.at<lcl::SE3>(X(i))).Log().norm());
+    T_world_body = T_world_body * T_step;
+  }
+  std::printf("lcl consumer: pose graph of 12 poses solved, largest pose error %.3g\n", pose_error);
+  if (!(pose_error < 1e-6)) return 1;
   if (argc < 2) return 0;
 
   const std::string dir = std::string(argv[1]) + "/";
