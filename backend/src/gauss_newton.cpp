@@ -1,5 +1,6 @@
 #include "lcl/backend/gauss_newton.hpp"
 
+#include <cmath>
 #include <utility>
 
 #include "normal_equations.hpp"
@@ -34,12 +35,16 @@ OptimizationResult optimizeGaussNewton(const FactorGraph& graph, const Values& i
     rhs = -system.gradient();
     cholesky.solve(rhs, dx);
     system.retract(result.values, dx, candidate);
-    const double new_error = internal::checkedError(graph, candidate);
+    const double new_error = graph.error(candidate);
     ++summary.iterations;
-    // 3. Stop on convergence; an increase keeps the previous values.
-    if (new_error > error) {
+    // 3. Stop on convergence; an increase, or a step to where a factor is not finite, keeps
+    //    the previous values.
+    if (!(new_error <= error)) {
       summary.termination = Termination::kNoDecrease;
-      summary.message = "the Gauss-Newton step increased the error";
+      summary.message = std::isfinite(new_error)
+                            ? "the Gauss-Newton step increased the error"
+                            : "the Gauss-Newton step reached values where a factor's error is "
+                              "not finite";
       internal::reportIteration(params.on_iteration, summary.iterations, error, stopwatch);
       break;
     }

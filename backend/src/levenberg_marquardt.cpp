@@ -58,8 +58,10 @@ OptimizationResult optimizeLevenbergMarquardt(const FactorGraph& graph, const Va
       if (undamped_trial || cholesky.factorize(system.hessian()) < 0) {
         cholesky.solve(rhs, dx);
         system.retract(result.values, dx, candidate);
-        new_error = internal::checkedError(graph, candidate);
-        accepted = new_error < error;
+        // A trial point where some factor is not finite is a rejected step, as a worse one:
+        // the damping grows and the step shrinks back towards where every factor is defined.
+        new_error = graph.error(candidate);
+        accepted = new_error < error;  // false for NaN and infinity
         // The first step of the iteration that could be tried failed, with little damping, and
         // the quadratic model predicts it no more decrease than the tolerances: the error is at
         // its minimum up to rounding.

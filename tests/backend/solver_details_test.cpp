@@ -159,6 +159,47 @@ TEST(BatchSolvers, NonFiniteResidualThrowsNamingTheFactorKeys) {
   expectEveryBatchSolverThrows<NumericalError>(p, "x4");
 }
 
+/// r(x) = x - 5 on a Vector1, defined only for x <= 2 (NaN beyond, as a model with a domain).
+class DefinedUpToTwo final : public Factor {
+ public:
+  explicit DefinedUpToTwo(Key key) : Factor({key}) {}
+  int dim() const override { return 1; }
+  double error(const Values& values) const override {
+    const double r = residualAt(values);
+    return 0.5 * r * r;
+  }
+  void linearize(const Values& values, LinearizedFactor& out) const override {
+    out.residual = VectorX::Constant(1, residualAt(values));
+    out.jacobians.assign(1, MatrixX::Constant(1, 1, 1.0));
+  }
+
+ private:
+  double residualAt(const Values& values) const {
+    const double x = values.at<Vector1>(keys()[0])(0);
+    return x <= 2.0 ? x - 5.0 : std::numeric_limits<double>::quiet_NaN();
+  }
+};
+
+// The Gauss-Newton step lands at x = 5, where the factor is NaN: Levenberg-Marquardt rejects it
+// like a worse step and damps until its steps stay inside (it threw there before).
+TEST(LevenbergMarquardt, ATrialPointWhereAFactorIsNotFiniteIsARejectedStep) {
+  FactorGraph graph;
+  graph.emplace<DefinedUpToTwo>(X(0));
+  Values initial;
+  initial.insert(X(0), Vector1(0.0));
+  const OptimizationResult result = optimizeLevenbergMarquardt(graph, initial);
+  const double x = result.values.at<Vector1>(X(0))(0);
+  EXPECT_LE(x, 2.0);
+  EXPECT_GT(x, 1.9) << result.summary.message;
+  EXPECT_LT(result.summary.final_error, result.summary.initial_error);
+  EXPECT_TRUE(std::isfinite(result.summary.final_error));
+  // Gauss-Newton cannot shorten its step: it stops there, keeping the values before it.
+  const OptimizationResult gauss_newton = optimizeGaussNewton(graph, initial);
+  EXPECT_EQ(gauss_newton.summary.termination, Termination::kNoDecrease);
+  EXPECT_NE(gauss_newton.summary.message.find("not finite"), std::string::npos);
+  EXPECT_EQ(gauss_newton.values.at<Vector1>(X(0))(0), 0.0);
+}
+
 TEST(BatchSolvers, AJacobianOfTheWrongShapeThrowsNamingTheFactorKeys) {
   TestProblem p = noisyLoop(6, 0.02);
   p.graph.add(std::make_shared<testing::WrongShapePrior>(X(3)));
