@@ -9,6 +9,11 @@ RobustKernelPtr LoopClosureFactor::defaultKernel() {
 }
 
 LoopClosureFactor::LoopClosureFactor(Key key_i, Key key_j, const SE3& T_i_j,
+                                     const NoiseModel& noise_model)
+    : LoopClosureFactor(key_i, key_j, T_i_j, noise_model,
+                        noise_model.isRobust() ? noise_model.kernel() : defaultKernel()) {}
+
+LoopClosureFactor::LoopClosureFactor(Key key_i, Key key_j, const SE3& T_i_j,
                                      const NoiseModel& noise_model, RobustKernelPtr kernel)
     : BetweenFactor(key_i, key_j, T_i_j, noise_model.withKernel(std::move(kernel))) {}
 

@@ -41,6 +41,17 @@ TEST(LoopClosureFactorTest, DefaultKernelIsCauchy) {
   EXPECT_DOUBLE_EQ(factor.noiseModel().kernel()->weight(3.0), expected.weight(3.0));
 }
 
+TEST(LoopClosureFactorTest, AKernelOnTheNoiseModelIsKeptUnlessOneIsGiven) {
+  const NoiseModel huber = closureNoise().withKernel(lcl::makeRobustKernel("huber", 1.345));
+  EXPECT_EQ(lcl::LoopClosureFactor(X(3), X(90), kMeasured, huber).noiseModel().kernel()->name(),
+            "huber");
+  const lcl::LoopClosureFactor replaced(X(3), X(90), kMeasured, huber,
+                                        lcl::LoopClosureFactor::defaultKernel());
+  EXPECT_EQ(replaced.noiseModel().kernel()->name(), "cauchy");
+  EXPECT_FALSE(
+      lcl::LoopClosureFactor(X(3), X(90), kMeasured, huber, nullptr).noiseModel().isRobust());
+}
+
 TEST(LoopClosureFactorTest, ErrorIsKernelLossOfWhitenedNorm) {
   const Values values = closurePoses();
   for (const char* name : {"cauchy", "geman_mcclure", "dcs", "huber", "tukey"}) {

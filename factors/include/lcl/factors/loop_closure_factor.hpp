@@ -8,7 +8,8 @@
 /// k = kDefaultCauchyParameter = 2.3849 (95 % asymptotic efficiency on Gaussian inliers). A
 /// closure 10 sigma off gets weight 1/(1 + 100/k^2) ≈ 0.05. Pass another kernel
 /// (GemanMcClureKernel, DcsKernel, ...; docs/math/robust_kernels.md) to change it, or nullptr
-/// for a Gaussian closure. The kernel replaces any kernel already on `noise_model`.
+/// for a Gaussian closure. Without a kernel argument, a kernel already on `noise_model` is kept
+/// (the default applies to a Gaussian one); a kernel argument replaces it.
 
 #include "lcl/core/robust_kernel.hpp"
 #include "lcl/factors/between_factor.hpp"
@@ -23,10 +24,12 @@ class LoopClosureFactor final : public BetweenFactor {
   /// The default kernel: CauchyKernel(kDefaultCauchyParameter).
   static RobustKernelPtr defaultKernel();
 
-  /// `T_i_j`: measured pose of frame j in frame i. `noise_model`: 6-dimensional Gaussian over
-  /// the [omega; v] residual; `kernel` is applied on top (nullptr = Gaussian).
+  /// `T_i_j`: measured pose of frame j in frame i. `noise_model`: 6-dimensional, over the
+  /// [omega; v] residual; its own kernel, or defaultKernel() if it has none.
+  LoopClosureFactor(Key key_i, Key key_j, const SE3& T_i_j, const NoiseModel& noise_model);
+  /// As above with `kernel` instead of any on `noise_model` (nullptr = Gaussian).
   LoopClosureFactor(Key key_i, Key key_j, const SE3& T_i_j, const NoiseModel& noise_model,
-                    RobustKernelPtr kernel = defaultKernel());
+                    RobustKernelPtr kernel);
 
   void print(std::ostream& os) const override;
 };
