@@ -1,9 +1,17 @@
 #include "lcl/factors/between_factor.hpp"
 
+#include "lcl/core/exceptions.hpp"
+#include "lcl/core/values.hpp"
+
 namespace lcl {
 
 BetweenFactor::BetweenFactor(Key key_i, Key key_j, const SE3& T_i_j, NoiseModel noise_model)
-    : BinaryFactor(key_i, key_j, std::move(noise_model)), T_i_j_(T_i_j) {}
+    : BinaryFactor(key_i, key_j, std::move(noise_model)), T_i_j_(T_i_j) {
+  if (!isFinite(T_i_j)) {
+    throw NumericalError("BetweenFactor(" + key_i.toString() + ", " + key_j.toString() +
+                         "): measurement is not finite");
+  }
+}
 
 BetweenFactor::Residual BetweenFactor::evaluateError(const SE3& T_world_i, const SE3& T_world_j,
                                                      Jacobian1* J_e_Ti, Jacobian2* J_e_Tj) const {

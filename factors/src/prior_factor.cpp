@@ -1,9 +1,16 @@
 #include "lcl/factors/prior_factor.hpp"
 
+#include "lcl/core/exceptions.hpp"
+#include "lcl/core/values.hpp"
+
 namespace lcl {
 
 PriorFactor::PriorFactor(Key key, const SE3& T_world_body, NoiseModel noise_model)
-    : UnaryFactor(key, std::move(noise_model)), T_world_body_(T_world_body) {}
+    : UnaryFactor(key, std::move(noise_model)), T_world_body_(T_world_body) {
+  if (!isFinite(T_world_body)) {
+    throw NumericalError("PriorFactor on " + key.toString() + ": prior pose is not finite");
+  }
+}
 
 PriorFactor::Residual PriorFactor::evaluateError(const SE3& T_world_body, Jacobian1* J_e_T) const {
   const SE3 E = T_world_body_.between(T_world_body);

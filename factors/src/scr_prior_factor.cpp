@@ -1,5 +1,8 @@
 #include "lcl/factors/scr_prior_factor.hpp"
 
+#include "lcl/core/exceptions.hpp"
+#include "lcl/core/values.hpp"
+
 namespace lcl {
 
 ScrPriorFactor::ScrPriorFactor(Key key, const SE3& T_world_body, const ScrFit& fit,
@@ -7,7 +10,11 @@ ScrPriorFactor::ScrPriorFactor(Key key, const SE3& T_world_body, const ScrFit& f
     : UnaryFactor(key, model.noiseModel(T_world_body, fit).withKernel(std::move(kernel))),
       T_world_body_(T_world_body),
       inlier_ratio_(fit.inlier_ratio),
-      inlier_rmse_(fit.inlier_rmse) {}
+      inlier_rmse_(fit.inlier_rmse) {
+  if (!isFinite(T_world_body)) {
+    throw NumericalError("ScrPriorFactor on " + key.toString() + ": SCR pose is not finite");
+  }
+}
 
 ScrPriorFactor::Residual ScrPriorFactor::evaluateError(const SE3& T_world_body,
                                                        Jacobian1* J_e_T) const {

@@ -86,9 +86,12 @@ TEST_F(BadUpdate, RemovingUnknownFactorId) {
 }
 
 TEST_F(BadUpdate, NonFiniteMeasurement) {
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  const SE3 bad(SO3(), Vector3(nan, 0, 0));
-  EXPECT_THROW(smoother_.update({std::make_shared<PriorFactor>(Key(5), bad, kOdo)}, Values()),
+  EXPECT_THROW(smoother_.update({std::make_shared<testing::NanPrior>(Key(5))}, Values()),
+               NumericalError);
+  // Behind a good factor of the same update, whose rank update the undo log takes back.
+  EXPECT_THROW(smoother_.update({std::make_shared<PriorFactor>(Key(6), SE3(), kOdo),
+                                 std::make_shared<testing::NanPrior>(Key(5))},
+                                Values()),
                NumericalError);
   expectUnchangedAndUsable();
 }

@@ -128,16 +128,6 @@ TEST(GaussNewton, ReportsIterationsAndTime) {
   EXPECT_EQ(result.values.size(), p.initial.size());
 }
 
-/// A prior whose residual is not finite: a real factor, as a corrupted measurement would be.
-class NanPrior final : public UnaryFactor<6, SE3> {
- public:
-  explicit NanPrior(Key key) : UnaryFactor(key, NoiseModel::Isotropic(6, 1.0)) {}
-  Residual evaluateError(const SE3&, Jacobian1* J) const override {
-    if (J) J->setIdentity();
-    return Residual::Constant(std::numeric_limits<double>::quiet_NaN());
-  }
-};
-
 /// Every batch solver throws an E whose message contains `words` on `p`.
 template <class E>
 void expectEveryBatchSolverThrows(const TestProblem& p, const std::string& words) {
@@ -155,7 +145,7 @@ void expectEveryBatchSolverThrows(const TestProblem& p, const std::string& words
 
 TEST(BatchSolvers, NonFiniteResidualThrowsNamingTheFactorKeys) {
   TestProblem p = noisyLoop(6, 0.02);
-  p.graph.emplace<NanPrior>(X(4));
+  p.graph.emplace<testing::NanPrior>(X(4));
   expectEveryBatchSolverThrows<NumericalError>(p, "x4");
 }
 

@@ -274,6 +274,24 @@ TEST(FactorJacobiansTest, NumericalJacobiansHaveOneBlockPerKey) {
   EXPECT_TRUE(J[1].isApprox(Eigen::MatrixXd::Identity(6, 6), 1e-8));
 }
 
+TEST(FactorNoiseTest, ANonFiniteMeasurementThrowsAtConstruction) {
+  const SE3 bad(lcl::SO3(), Vector3(NAN, 0, 0));
+  EXPECT_THROW(lcl::PriorFactor(X(0), bad, poseNoise()), lcl::NumericalError);
+  EXPECT_THROW(lcl::BetweenFactor(X(0), X(1), bad, poseNoise()), lcl::NumericalError);
+  EXPECT_THROW(lcl::LoopClosureFactor(X(0), X(1), bad, poseNoise()), lcl::NumericalError);
+  lcl::ScrFit fit;
+  fit.inlier_ratio = 0.5;
+  EXPECT_THROW(lcl::ScrPriorFactor(X(0), bad, fit, lcl::ScrCovarianceModel::ScaledBase()),
+               lcl::NumericalError);
+  try {
+    lcl::BetweenFactor(X(3), X(4), bad, poseNoise());
+  } catch (const lcl::NumericalError& e) {
+    EXPECT_NE(std::string(e.what()).find("BetweenFactor(x3, x4): measurement is not finite"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(FactorNoiseTest, DimensionMismatchThrows) {
   const NoiseModel three = NoiseModel::Isotropic(3, 1.0);
   EXPECT_THROW(lcl::PriorFactor(X(0), SE3(), three), lcl::InvalidArgument);
