@@ -149,23 +149,31 @@ TEST(BatchSolvers, NonFiniteResidualThrowsNamingTheFactorKeys) {
   expectEveryBatchSolverThrows<NumericalError>(p, "x4");
 }
 
-/// r(x) = x - 5 on a Vector1, defined only for x <= 2 (NaN beyond, as a model with a domain).
-class DefinedUpToTwo final : public Factor {
+/// r(x) on a Vector1 variable x, with dr/dx = 1; the subclass gives r.
+class ScalarFactor : public Factor {
  public:
-  explicit DefinedUpToTwo(Key key) : Factor({key}) {}
+  explicit ScalarFactor(Key key) : Factor({key}) {}
   int dim() const override { return 1; }
   double error(const Values& values) const override {
-    const double r = residualAt(values);
+    const double r = residual(values.at<Vector1>(keys()[0])(0));
     return 0.5 * r * r;
   }
   void linearize(const Values& values, LinearizedFactor& out) const override {
-    out.residual = VectorX::Constant(1, residualAt(values));
+    out.residual = VectorX::Constant(1, residual(values.at<Vector1>(keys()[0])(0)));
     out.jacobians.assign(1, MatrixX::Constant(1, 1, 1.0));
   }
 
+ protected:
+  virtual double residual(double x) const = 0;
+};
+
+/// r(x) = x - 5, defined only for x <= 2 (NaN beyond, as a model with a domain).
+class DefinedUpToTwo final : public ScalarFactor {
+ public:
+  using ScalarFactor::ScalarFactor;
+
  private:
-  double residualAt(const Values& values) const {
-    const double x = values.at<Vector1>(keys()[0])(0);
+  double residual(double x) const override {
     return x <= 2.0 ? x - 5.0 : std::numeric_limits<double>::quiet_NaN();
   }
 };
@@ -374,23 +382,13 @@ TEST(BatchSolverProgress, AnExceptionOfTheCallbackEndsTheSolveAndReachesTheCalle
   }
 }
 
-/// r(x) = x - 1 on a Vector1 that throws once x has left its start, 0.
-class ThrowsAwayFromTheStart final : public Factor {
+/// r(x) = x - 1, throwing once x has left its start, 0.
+class ThrowsAwayFromTheStart final : public ScalarFactor {
  public:
-  explicit ThrowsAwayFromTheStart(Key key) : Factor({key}) {}
-  int dim() const override { return 1; }
-  double error(const Values& values) const override {
-    const double r = residualAt(values);
-    return 0.5 * r * r;
-  }
-  void linearize(const Values& values, LinearizedFactor& out) const override {
-    out.residual = VectorX::Constant(1, residualAt(values));
-    out.jacobians.assign(1, MatrixX::Constant(1, 1, 1.0));
-  }
+  using ScalarFactor::ScalarFactor;
 
  private:
-  double residualAt(const Values& values) const {
-    const double x = values.at<Vector1>(keys()[0])(0);
+  double residual(double x) const override {
     if (x != 0.0) throw std::domain_error("left the start");
     return x - 1.0;
   }
