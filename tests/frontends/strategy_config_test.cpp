@@ -270,6 +270,24 @@ TEST(StrategyConfig, RejectsAKeyGivenTwice) {
       << key;
 }
 
+TEST(StrategyConfig, AnEmptyValueIsNamedAtItsKeysLine) {
+  const std::string error =
+      errorOf("odometry:\n  rotation_sigma_rad:\n  translation_sigma_m: 0.01\n");
+  EXPECT_NE(error.find("test.yaml:2: key 'odometry.rotation_sigma_rad': expected a number, got no "
+                       "value"),
+            std::string::npos)
+      << error;
+}
+
+TEST(StrategyConfig, RejectsASecondDocument) {
+  for (const std::string& text :
+       {std::string("gate:\n  quantile: 0.9\n---\ngate:\n  quantile: 2\n"),
+        std::string("gate:\n  quantile: 0.9\n...\ngarbage\n")}) {
+    const std::string error = errorOf(text);
+    EXPECT_NE(error.find("test.yaml:4: a second YAML document"), std::string::npos) << error;
+  }
+}
+
 TEST(StrategyConfig, RejectsMalformedYamlWithItsLine) {
   const std::string error = errorOf("strategy: dense\nturning: [1, 2\n");
   EXPECT_NE(error.find("test.yaml:3:"), std::string::npos) << error;

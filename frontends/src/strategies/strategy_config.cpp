@@ -39,8 +39,9 @@ class SectionReader {
     try {
       out = value.as<T>();
     } catch (const YAML::Exception&) {
-      fail(value, "key '" + qualified(key) + "': expected " + typeName<T>() + ", got '" +
-                      YAML::Dump(value) + "'");
+      const std::string got = value.IsNull() ? "no value" : "'" + YAML::Dump(value) + "'";
+      fail(keyNode(key),
+           "key '" + qualified(key) + "': expected " + typeName<T>() + ", got " + got);
     }
   }
 
@@ -52,7 +53,7 @@ class SectionReader {
       validate_fn();
     } catch (const InvalidArgument& e) {
       const std::string* key = keyNamedIn(e.what());
-      if (key) fail(node_[*key], "key '" + qualified(key->c_str()) + "': " + e.what());
+      if (key) fail(keyNode(*key), "key '" + qualified(key->c_str()) + "': " + e.what());
       fail(node_, "section '" + (section_.empty() ? std::string("top level") : section_) +
                       "': " + e.what());
     }
@@ -81,6 +82,13 @@ class SectionReader {
   }
 
  private:
+  /// The node of `key` itself, for its line: an empty value's node is marked at the next token.
+  YAML::Node keyNode(const std::string& key) const {
+    for (const auto& entry : node_) {
+      if (entry.first.IsScalar() && entry.first.Scalar() == key) return entry.first;
+    }
+    return node_[key];
+  }
   template <class T>
   static std::string typeName() {
     if constexpr (std::is_same_v<T, bool>) return "true or false";
@@ -382,7 +390,14 @@ FusionConfig parseFusionConfig(const std::string& yaml_text, const std::string& 
                                std::optional<StrategyKind> strategy) {
   YAML::Node root;
   try {
-    root = YAML::Load(yaml_text);
+    const std::vector<YAML::Node> documents = YAML::LoadAll(yaml_text);
+    if (documents.size() > 1) {
+      const YAML::Mark mark = documents[1].Mark();
+      throw ParseError(source, mark.is_null() ? 0 : static_cast<std::size_t>(mark.line + 1),
+                       "a second YAML document (after '---' or '...'): a configuration is one "
+                       "document");
+    }
+    if (!documents.empty()) root = documents.front();
   } catch (const YAML::ParserException& e) {
     const std::size_t line = static_cast<std::size_t>(e.mark.line + 1);
     // yaml-cpp's words for it ("illegal map value", ...) do not say what is wrong.
