@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "lcl/core/exceptions.hpp"
+#include "trajectory_parsing.hpp"
 
 namespace lcl::io {
 
@@ -49,6 +50,11 @@ SE3 parseBodyExtrinsic(const std::string& text) {
     v.push_back(x);
   }
   if (v.size() != 7) throw fail(std::to_string(v.size()) + " numbers");
+  for (int k = 0; k < 3; ++k) {
+    if (!(std::abs(v[k]) <= detail::kMaxCoordinateM)) {
+      throw fail("translation " + numberForMessage(v[k]) + " m is beyond 1e8 m");
+    }
+  }
   const Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
   if (!(std::abs(q.norm() - 1.0) <= TrajectoryReadOptions{}.quaternion_tolerance)) {
     throw fail("quaternion norm " + numberForMessage(q.norm()) + " is not 1");

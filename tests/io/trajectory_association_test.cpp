@@ -136,6 +136,9 @@ TEST(Extrinsics, ParsesABodyExtrinsicOrItsName) {
   EXPECT_NE(message("0 0 0 0 0 0 nan").find("'nan' is not a finite number"), std::string::npos);
   EXPECT_NE(message("0 0 0 0 0 0 2").find("quaternion norm 2 is not 1"), std::string::npos);
   EXPECT_NE(message("pin-slam").find("'pin-slam' is not a finite number"), std::string::npos);
+  EXPECT_NE(message("1e300 0 0 0 0 0 1").find("translation 1e+300 m is beyond 1e8 m"),
+            std::string::npos)
+      << message("1e300 0 0 0 0 0 1");
 }
 
 TEST(LoopClosures, ReadsEdgesAndPermutesInformation) {
