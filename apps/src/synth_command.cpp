@@ -24,6 +24,7 @@
 #include "lcl/sim/drift_model.hpp"
 #include "lcl/sim/scr_error_model.hpp"
 #include "lcl/sim/trajectory_error.hpp"
+#include "trajectory_input.hpp"
 
 namespace lcl::apps {
 namespace {
@@ -78,11 +79,8 @@ FrameRange parseFrames(const std::string& text, std::size_t size) {
 
 sim::Trajectory readAll(const std::string& path, const std::string& format,
                         const std::string& times) {
-  io::TrajectoryReadOptions options;
-  options.format = io::parseTrajectoryFormat(format);
-  options.kitti_times_path = times;
   sim::Trajectory out;
-  for (const io::StampedPose& p : io::readTrajectory(path, options)) {
+  for (const io::StampedPose& p : loadTrajectory(path, format, times, "--times").poses) {
     out.push_back({p.t, p.T_world_body});
   }
   return out;
@@ -288,8 +286,10 @@ void addSynthCommand(CLI::App& app) {
   command->add_option("--times", options->times, "KITTI times file (for --gt and --odometry)");
   command->add_option("--odometry", options->odometry,
                       "real odometry of the same run (same frames); default: synthetic drift");
-  command->add_option("--odometry-format", options->odometry_format,
-                      "auto, tum, kitti, nclt or helipr");
+  command
+      ->add_option("--odometry-format", options->odometry_format,
+                   "auto, tum, kitti, nclt or helipr")
+      ->check(CLI::IsMember({"auto", "tum", "kitti", "nclt", "helipr"}));
   command->add_option("--profile", options->profile, "SCR error profile")
       ->required()
       ->check(CLI::IsMember(sim::scrProfileNames()));

@@ -1,6 +1,7 @@
 // `lcl synth` end to end, on the bundled demo case's ground truth (a TUM file).
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 
 #include "../apps/run_cli.hpp"
@@ -61,6 +62,17 @@ TEST(SynthCommand, RejectsBadFramesAndProfileWithOneLine) {
       runLcl(dir, {"synth", "--gt", kDemoGt, "--odometry", dir.file("a.tum"), "--profile", "sgloc",
                    "--out", dir.file("z")});
   EXPECT_NE(short_odometry.exit_code, 0);  // the file does not exist
+  // A times file is for KITTI pose files (it was written into case.yaml, unread); a format
+  // name is checked like --gt-format's.
+  const auto times_on_tum = runLcl(dir, {"synth", "--gt", kDemoGt, "--times", dir.file("none.txt"),
+                                         "--profile", "sgloc", "--out", dir.file("t")});
+  EXPECT_EQ(times_on_tum.exit_code, 1);
+  EXPECT_NE(times_on_tum.err.find("--times applies to KITTI pose files only"), std::string::npos)
+      << times_on_tum.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("t")));
+  const auto bad_format = runLcl(dir, {"synth", "--gt", kDemoGt, "--odometry-format", "foo",
+                                       "--profile", "sgloc", "--out", dir.file("f")});
+  EXPECT_EQ(bad_format.exit_code, 2) << bad_format.err;
 }
 
 }  // namespace
