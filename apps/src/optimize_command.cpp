@@ -14,8 +14,10 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <numeric>
 #include <ostream>
 #include <string>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -84,6 +86,31 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+/// Throws ParseError at the first vertex (in file order) that no chain of edges links to
+/// `anchor`: the one prior lcl adds cannot fix it, and every solver would fail on it later
+/// without naming the line.
+void requireConnectedTo(Key anchor, const io::G2oGraph& g2o, const std::string& path) {
+  std::unordered_map<Key, std::size_t> position;
+  for (std::size_t k = 0; k < g2o.vertex_order.size(); ++k) position[g2o.vertex_order[k]] = k;
+  std::vector<std::size_t> parent(g2o.vertex_order.size());
+  std::iota(parent.begin(), parent.end(), std::size_t{0});
+  const auto root = [&parent](std::size_t k) {
+    while (parent[k] != k) k = parent[k] = parent[parent[k]];
+    return k;
+  };
+  for (const io::G2oEdge& edge : g2o.edges) {
+    parent[root(position.at(edge.from))] = root(position.at(edge.to));
+  }
+  const std::size_t anchor_root = root(position.at(anchor));
+  for (std::size_t k = 0; k < g2o.vertex_order.size(); ++k) {
+    if (root(k) == anchor_root) continue;
+    throw ParseError(path, k < g2o.vertex_lines.size() ? g2o.vertex_lines[k] : 0,
+                     "vertex " + std::to_string(g2o.vertex_order[k].raw()) +
+                         " is not linked to vertex " + std::to_string(anchor.raw()) +
+                         " (the anchor) by any chain of edges: nothing fixes its pose");
+  }
+}
+
 PoseGraphProblem loadProblem(const OptimizeOptions& options) {
   io::G2oReadOptions read_options;
   read_options.repair_information = options.repair_information;
@@ -98,6 +125,7 @@ PoseGraphProblem loadProblem(const OptimizeOptions& options) {
   }
   // The smallest id: the first vertex of every shared graph, and the first one a replay adds.
   problem.anchor = problem.g2o.values.keys().front();
+  requireConnectedTo(problem.anchor, problem.g2o, options.input);
   problem.anchor_prior =
       std::make_shared<PriorFactor>(problem.anchor, problem.g2o.values.at<SE3>(problem.anchor),
                                     NoiseModel::Isotropic(6, kAnchorSigma));

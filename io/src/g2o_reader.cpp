@@ -89,6 +89,10 @@ class LineParser {
       fail("field " + std::to_string(field) + ": vertex id must be a non-negative integer, got '" +
            std::string(token) + "'");
     }
+    if (value > Key::kIndexMask) {
+      fail("field " + std::to_string(field) + ": vertex id " + std::string(token) +
+           " is beyond 2^56 - 1, the largest index a Key holds");
+    }
     return value;
   }
 
@@ -213,6 +217,7 @@ class G2oParser {
     }
     graph_.values.insert(Key(id), T_world_vertex);
     graph_.vertex_order.push_back(Key(id));
+    graph_.vertex_lines.push_back(parser_.line());
   }
 
   void parseEdge() {

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "flat_json.hpp"
 #include "lcl/io/g2o.hpp"
@@ -74,6 +76,19 @@ TEST(OptimizeCommand, IndefiniteInformationNeedsRepair) {
   const auto summary = testing::FlatJsonParser(io::testing::readText(json)).parse();
   ASSERT_TRUE(summary.has_value());
   EXPECT_EQ(summary->at("repaired_edges"), "1");
+}
+
+TEST(OptimizeCommand, AVertexNoEdgeLinksToTheAnchorIsNamedBeforeAnySolve) {
+  const TempDir dir;
+  const std::string input =
+      dir.write("island.g2o", std::string(kTwoVertices) + "VERTEX_SE3:QUAT 9 5 0 0 0 0 0 1\n" +
+                                  edgeLine("1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 1"));
+  for (const bool incremental : {false, true}) {
+    std::vector<std::string> args = {"optimize", "--input", input};
+    if (incremental) args.push_back("--incremental");
+    expectOneErrorLine(runLcl(dir, args),
+                       input + ":3: vertex 9 is not linked to vertex 0 (the anchor)");
+  }
 }
 
 TEST(OptimizeCommand, UnknownSolverIsRejected) {

@@ -48,6 +48,8 @@ struct G2oGraph {
   std::vector<G2oEdge> edges;
   /// Vertex keys in file order (the first one is the usual anchor).
   KeyVector vertex_order;
+  /// 1-based line of each vertex of vertex_order; empty if not read from a file.
+  std::vector<std::size_t> vertex_lines;
   /// Number of edges whose information was repaired (G2oReadOptions::repair_information).
   std::size_t repaired_edges = 0;
 };
