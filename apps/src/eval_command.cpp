@@ -54,7 +54,7 @@ void run(const EvalOptions& options) {
   }
   if (params.association == eval::Association::kByTime) {
     requireTimeOverlap(estimate.poses, options.estimate, ground_truth.poses, options.ground_truth,
-                       params.time_association, "--max-dt");
+                       params.time_association, "--max-dt", "eval");
   }
   const eval::Metrics metrics = eval::computeMetrics(estimate.poses, ground_truth.poses, params);
   std::cout << eval::formatMetrics(metrics);

@@ -133,8 +133,8 @@ std::vector<io::ScrObservation> readScr(const FuseOptions& o) {
 /// with the wrong frames: fewer than half of the frames inside the SCR time span have an SCR
 /// pose (not so when SCR runs at the LiDAR's rate or faster) and fewer than half of the SCR
 /// poses inside the SLAM time span have a frame within the tolerance (not so when SCR runs
-/// slower on the same clock). An error when the SLAM times are made up (KITTI without
-/// --slam-times), a note otherwise.
+/// slower on the same clock), or fewer than half of all SCR poses lie inside the SLAM time span.
+/// An error when the SLAM times are made up (KITTI without --slam-times), a note otherwise.
 void checkTimeBases(const FuseOptions& o, const FuseInputs& in,
                     const std::vector<io::ScrObservation>& scr, bool slam_has_real_times) {
   const std::vector<double> frame_times = io::timesOf(in.slam);
@@ -151,11 +151,18 @@ void checkTimeBases(const FuseOptions& o, const FuseInputs& in,
     const double nearest = std::abs(frame_times[io::nearestIndex(frame_times, pose.t)] - pose.t);
     poses_near_a_frame += nearest <= o.scr_max_dt_s ? 1 : 0;
   }
-  if (2 * frames_paired >= frames_inside || 2 * poses_near_a_frame >= poses_inside) return;
-  const std::string what = scrSourceName(o) + ": only " + std::to_string(poses_near_a_frame) +
-                           " of the " + std::to_string(poses_inside) +
-                           " SCR poses within the time span of " + o.slam + " lie within " +
-                           numberForMessage(o.scr_max_dt_s) + " s of one of its frames";
+  if (2 * frames_paired >= frames_inside) return;
+  std::string what;
+  if (2 * poses_inside < scr.size()) {
+    what = scrSourceName(o) + ": only " + std::to_string(poses_inside) + " of the " +
+           std::to_string(scr.size()) + " SCR poses lie within the time span of " + o.slam;
+  } else if (2 * poses_near_a_frame < poses_inside) {
+    what = scrSourceName(o) + ": only " + std::to_string(poses_near_a_frame) + " of the " +
+           std::to_string(poses_inside) + " SCR poses within the time span of " + o.slam +
+           " lie within " + numberForMessage(o.scr_max_dt_s) + " s of one of its frames";
+  } else {
+    return;
+  }
   if (!slam_has_real_times) {
     throw InvalidArgument(what + ", whose KITTI poses are taken at i * 0.1 s: give their times " +
                           "with --slam-times");
@@ -198,7 +205,8 @@ FuseInputs readInputs(const FuseOptions& o) {
   }
   if (!o.gt.empty()) {
     in.gt = readGroundTruth(o, in.slam);
-    requireTimeOverlap(in.slam, o.slam, *in.gt, o.gt, groundTruthAssociation(o), "--gt-max-dt");
+    requireTimeOverlap(in.slam, o.slam, *in.gt, o.gt, groundTruthAssociation(o), "--gt-max-dt",
+                       "fuse");
   }
   if (!o.loops.empty()) {
     in.loops = io::readLoopClosures(o.loops);

@@ -1,5 +1,6 @@
 #include "trajectory_input.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "lcl/core/exceptions.hpp"
@@ -34,16 +35,24 @@ std::string timeSpan(const io::Trajectory& poses) {
 
 void requireTimeOverlap(const io::Trajectory& estimate, const std::string& estimate_path,
                         const io::Trajectory& ground_truth, const std::string& ground_truth_path,
-                        const io::AssociationParams& params, const std::string& tolerance_option) {
+                        const io::AssociationParams& params, const std::string& tolerance_option,
+                        const std::string& command) {
   if (estimate.empty() || ground_truth.empty()) return;  // the readers reject empty files
-  if (!io::associateByTime(io::timesOf(estimate), io::timesOf(ground_truth), params).empty()) {
-    return;
+  const std::size_t pairs =
+      io::associateByTime(io::timesOf(estimate), io::timesOf(ground_truth), params).size();
+  const std::string spans = " (its times " + timeSpan(ground_truth) + ", theirs " +
+                            timeSpan(estimate) + "): are they stamped on the same time base? (" +
+                            tolerance_option + " widens the tolerance)";
+  if (pairs == 0) {
+    throw InvalidArgument(ground_truth_path + ": no pose within " +
+                          numberForMessage(params.max_time_difference_s) + " s of a pose of " +
+                          estimate_path + spans);
   }
-  throw InvalidArgument(ground_truth_path + ": no pose within " +
-                        numberForMessage(params.max_time_difference_s) + " s of a pose of " +
-                        estimate_path + " (its times " + timeSpan(ground_truth) + ", theirs " +
-                        timeSpan(estimate) + "): are they stamped on the same time base? (" +
-                        tolerance_option + " widens the tolerance)");
+  const std::size_t fewer_poses = std::min(estimate.size(), ground_truth.size());
+  if (2 * pairs >= fewer_poses) return;
+  std::fprintf(stderr, "lcl %s: %s: only %zu of the %zu poses of the shorter file pair with %s%s\n",
+               command.c_str(), ground_truth_path.c_str(), pairs, fewer_poses,
+               estimate_path.c_str(), spans.c_str());
 }
 
 }  // namespace lcl::apps

@@ -23,9 +23,12 @@ LoadedTrajectory loadTrajectory(const std::string& path, const std::string& form
 /// Throws InvalidArgument naming both files and their time spans unless some pose of
 /// `ground_truth` lies within `params.max_time_difference_s` of a pose of `estimate`: checked
 /// before a long run, so that a ground truth on another time base fails at once. The message
-/// names `tolerance_option`, the option that widens the tolerance.
+/// names `tolerance_option`, the option that widens the tolerance. When fewer than half of the
+/// shorter file's poses pair, a note on stderr (prefixed "lcl `command`:") says so: the metrics
+/// are then over a few chance pairs.
 void requireTimeOverlap(const io::Trajectory& estimate, const std::string& estimate_path,
                         const io::Trajectory& ground_truth, const std::string& ground_truth_path,
-                        const io::AssociationParams& params, const std::string& tolerance_option);
+                        const io::AssociationParams& params, const std::string& tolerance_option,
+                        const std::string& command);
 
 }  // namespace lcl::apps

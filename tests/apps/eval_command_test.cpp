@@ -54,6 +54,32 @@ TEST(EvalCommand, PrintsAndWritesTheMetricsOfTheLibrary) {
       << text;
 }
 
+// Ground truth on another clock that shares its first two stamps with the estimate: the
+// metrics are over two chance pairs, and a note says so.
+TEST(EvalCommand, AFewChancePairsGiveANoteOnTheTimeBase) {
+  const TempDir dir;
+  io::Trajectory shifted = io::readTrajectory(kDemo + "gt.tum");
+  for (std::size_t k = 2; k < shifted.size(); ++k) shifted[k].t += 1000.5;
+  const std::string gt = dir.file("gt.tum");
+  io::writeTrajectory(gt, shifted, io::TrajectoryFormat::kTum);
+  const testing::CliRun run = runLcl(dir, {"eval", "--est", kDemo + "slam.tum", "--gt", gt});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("2 paired by time"), std::string::npos) << run.out;
+  EXPECT_NE(run.err.find("lcl eval: " + gt +
+                         ": only 2 of the 2000 poses of the shorter file pair "
+                         "with " +
+                         kDemo + "slam.tum"),
+            std::string::npos)
+      << run.err;
+  EXPECT_NE(run.err.find("are they stamped on the same time base? (--max-dt widens"),
+            std::string::npos)
+      << run.err;
+  const testing::CliRun same_clock =
+      runLcl(dir, {"eval", "--est", kDemo + "slam.tum", "--gt", kDemo + "gt.tum"});
+  ASSERT_EQ(same_clock.exit_code, 0) << same_clock.err;
+  EXPECT_EQ(same_clock.err.find("time base"), std::string::npos) << same_clock.err;
+}
+
 // The demo's ground truth as poses of PIN-SLAM's NCLT body: the extrinsic brings them back.
 TEST(EvalCommand, ABodyExtrinsicMovesTheEstimateIntoTheGroundTruthBody) {
   const TempDir dir;

@@ -277,6 +277,19 @@ TEST(FuseCommand, ScrOnAnotherTimeBaseIsAnErrorOrANote) {
                                "pairing)"),
             std::string::npos)
       << noted.run.err;
+  // Another clock that shares two stamps with the SLAM frames and runs on beyond them.
+  std::ostringstream shifted;
+  shifted.precision(17);
+  for (int i = 0; i < 200; ++i)
+    shifted << 0.1 * i + (i < 2 ? 0.0 : 1000.5) << ' ' << i << " 0 0 0 0 0 1\n";
+  const TempDir later;
+  const std::string scr_later = later.write("scr.tum", shifted.str());
+  const FuseRun outside = fuse(later, later.write("slam.tum", straightTum(0.0, 200)), scr_later,
+                               {"--anchor", "gt-first", "--gt", later.file("slam.tum")});
+  EXPECT_NE(outside.run.err.find(scr_later + ": only 2 of the 200 SCR poses lie within the time "
+                                             "span of "),
+            std::string::npos)
+      << outside.run.err;
   // Same clock, other rates: SCR at 30 Hz over the first 10 s of 40, and at 2.5 Hz (every
   // fourth frame). Either every frame inside the SCR's span pairs, or every SCR pose does.
   const auto quiet = [&](const std::string& name, double period_s, int count) {
