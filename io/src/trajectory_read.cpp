@@ -95,6 +95,35 @@ void assignKittiTimes(const std::string& path, const TrajectoryReadOptions& opti
   }
 }
 
+Trajectory readLines(const std::string& path, const std::vector<DataLine>& lines,
+                     TrajectoryFormat format, const TrajectoryReadOptions& options) {
+  Trajectory trajectory;
+  trajectory.reserve(lines.size());
+  for (const DataLine& line : lines) {
+    switch (format) {
+      case TrajectoryFormat::kTum:
+      case TrajectoryFormat::kHelipr:
+        trajectory.push_back(
+            parseTumLike(path, line, options, format == TrajectoryFormat::kHelipr));
+        break;
+      case TrajectoryFormat::kKitti:
+        trajectory.push_back(parseKitti(path, line));
+        break;
+      case TrajectoryFormat::kNclt:
+        trajectory.push_back(parseNclt(path, line));
+        break;
+      case TrajectoryFormat::kAuto:
+        break;
+    }
+    detail::checkTranslation(path, line, trajectory.back().T_world_body.translation());
+    if (trajectory.size() > 1) {
+      detail::checkTimeOrder(path, line, trajectory.back().t, trajectory[trajectory.size() - 2].t);
+    }
+  }
+  if (format == TrajectoryFormat::kKitti) assignKittiTimes(path, options, trajectory);
+  return trajectory;
+}
+
 }  // namespace
 
 const char* toString(TrajectoryFormat format) {
@@ -149,31 +178,22 @@ Trajectory readTrajectory(const std::string& path, const TrajectoryReadOptions& 
                                       ? detectFromLine(path, lines.front())
                                       : options.format;
   if (format_read) *format_read = format;
-  Trajectory trajectory;
-  trajectory.reserve(lines.size());
-  for (const DataLine& line : lines) {
-    switch (format) {
-      case TrajectoryFormat::kTum:
-      case TrajectoryFormat::kHelipr:
-        trajectory.push_back(
-            parseTumLike(path, line, options, format == TrajectoryFormat::kHelipr));
-        break;
-      case TrajectoryFormat::kKitti:
-        trajectory.push_back(parseKitti(path, line));
-        break;
-      case TrajectoryFormat::kNclt:
-        trajectory.push_back(parseNclt(path, line));
-        break;
-      case TrajectoryFormat::kAuto:
-        break;
-    }
-    detail::checkTranslation(path, line, trajectory.back().T_world_body.translation());
-    if (trajectory.size() > 1) {
-      detail::checkTimeOrder(path, line, trajectory.back().t, trajectory[trajectory.size() - 2].t);
-    }
+  // 11 numbers are TUM with the SCR fit columns, or a KITTI row that lost one: say which was
+  // assumed when that assumption fails.
+  const bool guessed_tum_from_11 = options.format == TrajectoryFormat::kAuto &&
+                                   format == TrajectoryFormat::kTum &&
+                                   detail::splitFields(lines.front().text).size() == 11;
+  try {
+    return readLines(path, lines, format, options);
+  } catch (const ParseError& e) {
+    if (!guessed_tum_from_11) throw;
+    const std::string prefix = e.file() + ":" + std::to_string(e.line()) + ": ";
+    throw ParseError(e.file(), e.line(),
+                     std::string(e.what()).substr(prefix.size()) +
+                         " (read as TUM with SCR fit columns, from the 11 numbers of line " +
+                         std::to_string(lines.front().number) +
+                         "; a KITTI row has 12: give the format explicitly if it is KITTI)");
   }
-  if (format == TrajectoryFormat::kKitti) assignKittiTimes(path, options, trajectory);
-  return trajectory;
 }
 
 std::vector<double> timesOf(const Trajectory& trajectory) {

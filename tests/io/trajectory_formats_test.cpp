@@ -196,6 +196,26 @@ TEST(TrajectoryFormats, RejectsTimestampsGoingBackwards) {
             2u);
 }
 
+// KITTI rows that lost their last number look like TUM with the SCR fit columns; an error that
+// follows from the guess says it was one. With the format given there is no guess to name.
+TEST(TrajectoryFormats, AnErrorAfterGuessingTumFrom11NumbersNamesTheGuess) {
+  const std::string kitti_11 = writeTempFile(
+      "eleven.txt",
+      "1 0 0 0 0 1 0 0 0 0 1\n0.9999978 0.0005 -0.002 -0.047 -0.0005 0.9999992 -0.001 "
+      "-0.028 0.002 0.001 0.9999971\n");
+  const std::string guessed = parseErrorOf(kitti_11);
+  EXPECT_NE(guessed.find("eleven.txt:2: timestamp 0.9999978 goes backwards (previous 1) (read as "
+                         "TUM with SCR fit columns, from the 11 numbers of line 1; a KITTI row has "
+                         "12"),
+            std::string::npos)
+      << guessed;
+  TrajectoryReadOptions tum;
+  tum.format = TrajectoryFormat::kTum;
+  const std::string given = parseErrorOf(kitti_11, tum);
+  EXPECT_NE(given.find("goes backwards"), std::string::npos) << given;
+  EXPECT_EQ(given.find("read as TUM"), std::string::npos) << given;
+}
+
 TEST(TrajectoryFormats, RejectsEmptyAndCommentOnlyFiles) {
   EXPECT_NE(parseErrorOf(writeTempFile("empty.tum", "")).find("empty.tum:0: no data line"),
             std::string::npos);
