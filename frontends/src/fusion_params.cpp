@@ -15,10 +15,24 @@ void requirePositive(const char* name, double value) {
   }
 }
 
+/// Below a micrometre or microradian no sensor measures, and the information (1e12 and more)
+/// against the SCR priors' (about 1) leaves the factorization too few digits: a rotation sigma
+/// of 1e-8 made the smoother find the system singular.
+constexpr double kMinSigma = 1e-6;
+
+void requireSigma(const char* name, double value) {
+  requirePositive(name, value);
+  if (value < kMinSigma) {
+    throw InvalidArgument(std::string(name) + " must be at least 1e-6, got " +
+                          numberForMessage(value) +
+                          " (a smaller sigma leaves the solver a numerically singular system)");
+  }
+}
+
 /// A rotation error is at most pi: a larger sigma says nothing more and only makes the
 /// information so small that the solver sees an unconstrained rotation.
 void requireRotationSigma(const char* name, double value) {
-  requirePositive(name, value);
+  requireSigma(name, value);
   if (value > kPi) {
     throw InvalidArgument(std::string(name) + " must be at most pi, got " +
                           numberForMessage(value));
@@ -29,7 +43,7 @@ void requireRotationSigma(const char* name, double value) {
 
 void OdometryNoiseParams::validate() const {
   requireRotationSigma("odometry rotation_sigma_rad", rotation_sigma_rad);
-  requirePositive("odometry translation_sigma_m", translation_sigma_m);
+  requireSigma("odometry translation_sigma_m", translation_sigma_m);
   if (!(translation_sigma_per_m >= 0.0) || !std::isfinite(translation_sigma_per_m)) {
     throw InvalidArgument("odometry translation_sigma_per_m must be >= 0 and finite, got " +
                           numberForMessage(translation_sigma_per_m));
@@ -97,7 +111,7 @@ void RecoveryParams::validate() const {
 void FusionParams::validateAnchor() const {
   anchor.validate();
   requireRotationSigma("first_pose_sigma_rad", first_pose_sigma_rad);
-  requirePositive("first_pose_sigma_m", first_pose_sigma_m);
+  requireSigma("first_pose_sigma_m", first_pose_sigma_m);
 }
 
 void FusionParams::validateQueryBudget() const {

@@ -104,6 +104,16 @@ TEST(StrategyConfig, NamesTheKeyTheValueAndTheLine) {
   const std::string negative = errorOf("odometry:\n  translation_sigma_m: -1\n");
   EXPECT_NE(negative.find("translation_sigma_m"), std::string::npos) << negative;
   EXPECT_NE(negative.find("-1"), std::string::npos) << negative;
+
+  // An information of 1e16 against the SCR priors' made the smoother's system singular, found
+  // hundreds of frames into the run and without the config's line.
+  const std::string tiny = errorOf("odometry:\n  rotation_sigma_rad: 1e-8\n");
+  EXPECT_NE(tiny.find("test.yaml:2: key 'odometry.rotation_sigma_rad': odometry "
+                      "rotation_sigma_rad must be at least 1e-6, got 1e-08"),
+            std::string::npos)
+      << tiny;
+  EXPECT_NE(errorOf("anchor:\n  first_pose_sigma_m: 1e-9\n").find("at least 1e-6"),
+            std::string::npos);
 }
 
 TEST(StrategyConfig, ARangeErrorNamesTheLineOfItsKey) {
