@@ -16,6 +16,18 @@ int main(int argc, char** argv) {
   lcl::apps::addFuseCommand(app);
   lcl::apps::addEvalCommand(app);
   lcl::apps::addSynthCommand(app);
+  // CLI11 says only "A subcommand is required" for `lcl fsue ...`: name the word it did not know.
+  std::string known;
+  bool is_known = false;
+  for (const CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) {
+    known += (known.empty() ? "" : ", ") + command->get_name();
+    is_known = is_known || (argc > 1 && command->get_name() == argv[1]);
+  }
+  if (argc > 1 && argv[1][0] != '-' && !is_known) {
+    std::fprintf(stderr, "lcl: error: unknown command '%s' (the commands: %s; --help lists them)\n",
+                 argv[1], known.c_str());
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -91,6 +91,15 @@ TEST(OptimizeCommand, AVertexNoEdgeLinksToTheAnchorIsNamedBeforeAnySolve) {
   }
 }
 
+TEST(LclCommand, AnUnknownCommandIsNamedWithTheKnownOnes) {
+  const TempDir dir;
+  const testing::CliRun run = runLcl(dir, {"optimise", "--input", kPose3Example});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.err,
+            "lcl: error: unknown command 'optimise' (the commands: optimize, fuse, eval, synth; "
+            "--help lists them)\n");
+}
+
 TEST(OptimizeCommand, UnknownSolverIsRejected) {
   const TempDir dir;
   const testing::CliRun run =
