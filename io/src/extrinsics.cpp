@@ -1,7 +1,6 @@
 #include "lcl/io/extrinsics.hpp"
 
 #include <cmath>
-#include <cstdlib>
 #include <sstream>
 
 #include "lcl/core/exceptions.hpp"
@@ -42,9 +41,8 @@ SE3 parseBodyExtrinsic(const std::string& text) {
   std::istringstream in(text);
   std::vector<double> v;
   for (std::string token; in >> token;) {
-    char* end = nullptr;
-    const double x = std::strtod(token.c_str(), &end);
-    if (end != token.c_str() + token.size() || !std::isfinite(x)) {
+    double x = 0.0;
+    if (!detail::parseDecimal(token, x) || !std::isfinite(x)) {
       throw fail("'" + token + "' is not a finite number");
     }
     v.push_back(x);

@@ -74,14 +74,18 @@ std::vector<std::string> splitFields(const std::string& text, char separator) {
   return fields;
 }
 
+bool parseDecimal(const std::string& text, double& value) {
+  if (text.empty() || text.find_first_of("xX") != std::string::npos) return false;
+  char* end = nullptr;
+  value = std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size();
+}
+
 std::vector<double> parseNumbers(const std::string& path, const DataLine& line,
                                  const std::vector<std::string>& fields, std::size_t first_column) {
   std::vector<double> numbers(fields.size());
   for (std::size_t k = 0; k < fields.size(); ++k) {
-    const char* begin = fields[k].c_str();
-    char* end = nullptr;
-    numbers[k] = std::strtod(begin, &end);
-    if (fields[k].empty() || end != begin + fields[k].size()) {
+    if (!parseDecimal(fields[k], numbers[k])) {
       throw ParseError(
           path, line.number,
           "column " + std::to_string(k + first_column) + " '" + fields[k] + "' is not a number");

@@ -133,6 +133,7 @@ TEST(Extrinsics, ParsesABodyExtrinsicOrItsName) {
                                   "qz qw' or nclt-pin-slam)"),
             std::string::npos);
   EXPECT_NE(message("0 0 0 0 0 0 x").find("'x' is not a finite number"), std::string::npos);
+  EXPECT_NE(message("0x1 0 0 0 0 0 1").find("'0x1' is not a finite number"), std::string::npos);
   EXPECT_NE(message("0 0 0 0 0 0 nan").find("'nan' is not a finite number"), std::string::npos);
   EXPECT_NE(message("0 0 0 0 0 0 2").find("quaternion norm 2 is not 1"), std::string::npos);
   EXPECT_NE(message("pin-slam").find("'pin-slam' is not a finite number"), std::string::npos);

@@ -185,6 +185,13 @@ TEST(TrajectoryFormats, RejectsNanInfAndText) {
   EXPECT_NE(
       parseErrorOf(writeTempFile("txt.tum", "0 0 0 0 0 0 0 1x\n")).find("'1x' is not a number"),
       std::string::npos);
+  // strtod would read these as 16 and 8.
+  EXPECT_NE(parseErrorOf(writeTempFile("hex.tum", "0x10 0 0 0 0 0 0 1\n"))
+                .find("hex.tum:1: column 1 '0x10' is not a number"),
+            std::string::npos);
+  EXPECT_NE(parseErrorOf(writeTempFile("hexfloat.tum", "0 0x1p3 0 0 0 0 0 1\n"))
+                .find("column 2 '0x1p3' is not a number"),
+            std::string::npos);
 }
 
 TEST(TrajectoryFormats, RejectsTimestampsGoingBackwards) {
