@@ -310,6 +310,11 @@ TEST(StrategyConfig, RejectsMalformedYamlWithItsLine) {
     EXPECT_NE(tab.find("test.yaml:" + line + ": a tab in the indentation"), std::string::npos)
         << tab;
   }
+  // yaml-cpp says "bad file" when its nesting limit stops it.
+  const std::string deep = errorOf("odometry: " + std::string(3000, '[') + std::string(3000, ']'));
+  EXPECT_NE(deep.find("test.yaml:1: nested 500 levels deep, beyond what yaml-cpp reads"),
+            std::string::npos)
+      << deep;
   try {
     loadFusionConfig("/nonexistent/config.yaml");
     FAIL() << "no exception";

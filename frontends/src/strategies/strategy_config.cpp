@@ -1,5 +1,6 @@
 #include "lcl/frontends/strategies/strategy_config.hpp"
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -398,6 +399,11 @@ FusionConfig parseFusionConfig(const std::string& yaml_text, const std::string& 
                        "document");
     }
     if (!documents.empty()) root = documents.front();
+  } catch (const YAML::DeepRecursion& e) {  // yaml-cpp's message for it is "bad file"
+    throw ParseError(source, static_cast<std::size_t>(e.mark.line + 1),
+                     "nested " + std::to_string(e.depth()) +
+                         " levels deep, beyond what yaml-cpp reads (a configuration is two "
+                         "levels: sections of keys)");
   } catch (const YAML::ParserException& e) {
     const std::size_t line = static_cast<std::size_t>(e.mark.line + 1);
     // yaml-cpp's words for it ("illegal map value", ...) do not say what is wrong.
