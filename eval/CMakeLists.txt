@@ -1,21 +1,28 @@
-# OpenCV (core, imgproc, imgcodecs) is needed by src/plot.cpp only and stays PRIVATE. Debian's
-# per-module -dev packages ship the headers and libraries without OpenCVConfig.cmake (that comes
-# with libopencv-dev), so fall back to finding the three libraries directly.
+# OpenCV (core, imgproc) draws the plot and libpng encodes it, in src/plot.cpp and
+# src/png_encoding.cpp only, PRIVATE. OpenCV's imgcodecs is left out of the library: it loads
+# about 120 more shared libraries (GDAL and its dependencies), some 60 ms at the start of every
+# lcl command; the plot test decodes the PNG with it. Debian's per-module -dev packages ship the
+# headers and libraries without OpenCVConfig.cmake (that comes with libopencv-dev), so fall back
+# to finding the libraries directly.
+find_package(PNG REQUIRED)
 find_package(OpenCV QUIET COMPONENTS core imgproc imgcodecs)
 if(OpenCV_FOUND)
   set(LCL_OPENCV_INCLUDE_DIRS ${OpenCV_INCLUDE_DIRS})
-  set(LCL_OPENCV_LIBS opencv_core opencv_imgproc opencv_imgcodecs)
+  set(LCL_OPENCV_LIBS opencv_core opencv_imgproc)
+  set(LCL_OPENCV_IMGCODECS opencv_imgcodecs)
 else()
   find_path(LCL_OPENCV_INCLUDE_DIRS opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
   set(LCL_OPENCV_LIBS "")
   foreach(component core imgproc imgcodecs)
     find_library(LCL_OPENCV_${component} opencv_${component} REQUIRED)
-    list(APPEND LCL_OPENCV_LIBS ${LCL_OPENCV_${component}})
   endforeach()
+  set(LCL_OPENCV_LIBS ${LCL_OPENCV_core} ${LCL_OPENCV_imgproc})
+  set(LCL_OPENCV_IMGCODECS ${LCL_OPENCV_imgcodecs})
 endif()
 # Visible to tests/eval, whose plot test decodes the PNG with OpenCV.
 set(LCL_OPENCV_INCLUDE_DIRS ${LCL_OPENCV_INCLUDE_DIRS} CACHE INTERNAL "")
 set(LCL_OPENCV_LIBS ${LCL_OPENCV_LIBS} CACHE INTERNAL "")
+set(LCL_OPENCV_IMGCODECS ${LCL_OPENCV_IMGCODECS} CACHE INTERNAL "")
 
 lcl_add_module(eval
   SOURCES
@@ -24,7 +31,8 @@ lcl_add_module(eval
     src/json.cpp
     src/metrics.cpp
     src/plot.cpp
+    src/png_encoding.cpp
     src/relative_error.cpp
   DEPENDS lcl::core lcl::io
-  PRIVATE_DEPENDS ${LCL_OPENCV_LIBS})
+  PRIVATE_DEPENDS ${LCL_OPENCV_LIBS} PNG::PNG)
 target_include_directories(lcl_eval SYSTEM PRIVATE ${LCL_OPENCV_INCLUDE_DIRS})

@@ -13,7 +13,9 @@ packages=(
   libcli11-dev         # apps: command line
   libgtest-dev libgmock-dev libbenchmark-dev
   libpcl-dev           # frontends, io: point clouds and registration
-  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev  # eval: plots
+  libopencv-core-dev libopencv-imgproc-dev  # eval: plots, drawn
+  libpng-dev                              # eval: plots, encoded
+  libopencv-imgcodecs-dev                 # tests/eval: the plot test decodes the PNG
 )
 
 missing=()

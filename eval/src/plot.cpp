@@ -5,11 +5,11 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "lcl/core/exceptions.hpp"
 #include "lcl/io/atomic_file.hpp"
+#include "png_encoding.hpp"
 
 namespace lcl::eval {
 namespace {
@@ -231,9 +231,8 @@ void writeTopViewPlot(const std::string& path, const PlotLayers& layers,
     cv::putText(image, options.title, {kMarginLeft, 38}, cv::FONT_HERSHEY_SIMPLEX, 0.9, kBlack, 2,
                 cv::LINE_AA);
   }
-  std::vector<unsigned char> png;
-  if (!cv::imencode(".png", image, png))
-    throw Error("plot: PNG encoding failed for '" + path + "'");
+  const std::vector<unsigned char> png = detail::encodeBgrPng(image.data, image.cols, image.rows,
+                                                              image.step[0], "plot '" + path + "'");
   io::writeFileAtomically(path, [&](std::ostream& os) {
     os.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
   });

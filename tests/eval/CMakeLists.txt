@@ -4,6 +4,9 @@ lcl_add_test(lcl_eval_tests
     eval_real_case_test.cpp
     metrics_test.cpp
     plot_test.cpp
+    png_encoding_test.cpp
   LIBS lcl::eval)
+# png_encoding_test tests the private encoder of the plots.
+target_include_directories(lcl_eval_tests PRIVATE ${PROJECT_SOURCE_DIR}/eval/src)
 target_include_directories(lcl_eval_tests SYSTEM PRIVATE ${LCL_OPENCV_INCLUDE_DIRS})
-target_link_libraries(lcl_eval_tests PRIVATE ${LCL_OPENCV_LIBS})
+target_link_libraries(lcl_eval_tests PRIVATE ${LCL_OPENCV_LIBS} ${LCL_OPENCV_IMGCODECS})
