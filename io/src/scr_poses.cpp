@@ -65,13 +65,12 @@ std::vector<ScrObservation> readScrPoses(const std::string& path, double quatern
 
 void writeScrPoses(const std::string& path, const std::vector<ScrObservation>& observations) {
   writeFileAtomically(path, [&](std::ostream& os) {
-    detail::useFullPrecision(os);
     for (const ScrObservation& obs : observations) {
-      os << obs.t << ' ';
+      os << detail::Exact{obs.t} << ' ';
       detail::writeTumPose(os, obs.T_world_body);
       if (obs.fit) {
-        os << ' ' << obs.fit->inlier_ratio << ' ' << obs.fit->inlier_rmse << ' '
-           << obs.fit->num_points;
+        os << ' ' << detail::Exact{obs.fit->inlier_ratio} << ' '
+           << detail::Exact{obs.fit->inlier_rmse} << ' ' << obs.fit->num_points;
       }
       os << '\n';
     }

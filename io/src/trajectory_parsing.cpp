@@ -1,6 +1,7 @@
 #include "trajectory_parsing.hpp"
 
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -75,10 +76,20 @@ std::vector<std::string> splitFields(const std::string& text, char separator) {
 }
 
 bool parseDecimal(const std::string& text, double& value) {
-  if (text.empty() || text.find_first_of("xX") != std::string::npos) return false;
-  char* end = nullptr;
-  value = std::strtod(text.c_str(), &end);
-  return end == text.c_str() + text.size();
+  // from_chars (no locale, several times faster than strtod) takes no leading '+', which some
+  // writers print, and no hexadecimal without being asked.
+  const char* begin = text.c_str();
+  const char* const end = begin + text.size();
+  if (begin != end && *begin == '+' && end - begin > 1 && begin[1] != '-' && begin[1] != '+') {
+    ++begin;
+  }
+  const std::from_chars_result parsed = std::from_chars(begin, end, value);
+  if (parsed.ec == std::errc::result_out_of_range) {
+    value = std::strtod(begin, nullptr);  // beyond a double: inf, which the callers reject
+  } else if (parsed.ec != std::errc()) {
+    return false;
+  }
+  return parsed.ptr == end;
 }
 
 std::vector<double> parseNumbers(const std::string& path, const DataLine& line,
@@ -171,13 +182,17 @@ void checkNotEmpty(const std::string& path, const std::vector<DataLine>& lines) 
   if (lines.empty()) throw ParseError(path, 0, "no data line (empty file)");
 }
 
-void useFullPrecision(std::ostream& os) { os.precision(std::numeric_limits<double>::max_digits10); }
+std::ostream& operator<<(std::ostream& os, Exact number) {
+  char text[32];
+  const std::to_chars_result written = std::to_chars(text, text + sizeof text, number.value);
+  return os.write(text, written.ptr - text);
+}
 
 void writeTumPose(std::ostream& os, const SE3& T) {
   const Vector3& t = T.translation();
   const Eigen::Quaterniond& q = T.quaternion();
-  os << t.x() << ' ' << t.y() << ' ' << t.z() << ' ' << q.x() << ' ' << q.y() << ' ' << q.z() << ' '
-     << q.w();
+  os << Exact{t.x()} << ' ' << Exact{t.y()} << ' ' << Exact{t.z()} << ' ' << Exact{q.x()} << ' '
+     << Exact{q.y()} << ' ' << Exact{q.z()} << ' ' << Exact{q.w()};
 }
 
 }  // namespace lcl::io::detail

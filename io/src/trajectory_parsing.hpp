@@ -67,10 +67,14 @@ constexpr double kMaxCoordinateM = 1e8;
 /// Throws ParseError if a coordinate of `t` exceeds kMaxCoordinateM in magnitude.
 void checkTranslation(const std::string& path, const DataLine& line, const Vector3& t);
 
-/// Sets 17 significant digits on `os`.
-void useFullPrecision(std::ostream& os);
+/// A double written as the shortest text that reads back as exactly it (std::to_chars: 0.1,
+/// not 0.10000000000000001, and several times faster than 17 digits through printf).
+struct Exact {
+  double value;
+};
+std::ostream& operator<<(std::ostream& os, Exact number);
 
-/// `tx ty tz qx qy qz qw` of `T` (TUM column order), at the stream's precision.
+/// `tx ty tz qx qy qz qw` of `T` (TUM column order), each Exact.
 void writeTumPose(std::ostream& os, const SE3& T);
 
 }  // namespace lcl::io::detail

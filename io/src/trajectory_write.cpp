@@ -14,15 +14,17 @@ namespace {
 void writeKittiPose(std::ostream& os, const SE3& T) {
   const Matrix4 M = T.matrix();
   for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 4; ++c) os << (r + c > 0 ? " " : "") << M(r, c);
+    for (int c = 0; c < 4; ++c) os << (r + c > 0 ? " " : "") << detail::Exact{M(r, c)};
   }
 }
 
 void writeNcltPose(std::ostream& os, const StampedPose& pose) {
   const Vector3& t = pose.T_world_body.translation();
   const Vector3 rpy = ncltRollPitchYaw(pose.T_world_body.rotation());
-  os << static_cast<std::int64_t>(std::llround(pose.t * 1e6)) << ',' << t.x() << ',' << t.y() << ','
-     << t.z() << ',' << rpy.x() << ',' << rpy.y() << ',' << rpy.z();
+  using detail::Exact;
+  os << static_cast<std::int64_t>(std::llround(pose.t * 1e6)) << ',' << Exact{t.x()} << ','
+     << Exact{t.y()} << ',' << Exact{t.z()} << ',' << Exact{rpy.x()} << ',' << Exact{rpy.y()} << ','
+     << Exact{rpy.z()};
 }
 
 void writeHeliprPose(std::ostream& os, const StampedPose& pose) {
@@ -41,11 +43,10 @@ void writeTrajectory(const std::string& path, const Trajectory& trajectory,
     throw InvalidArgument("writeTrajectory: name a format for '" + path + "', not auto");
   }
   writeFileAtomically(path, [&](std::ostream& os) {
-    detail::useFullPrecision(os);
     for (const StampedPose& pose : trajectory) {
       switch (format) {
         case TrajectoryFormat::kTum:
-          os << pose.t << ' ';
+          os << detail::Exact{pose.t} << ' ';
           detail::writeTumPose(os, pose.T_world_body);
           break;
         case TrajectoryFormat::kKitti:
@@ -67,8 +68,7 @@ void writeTrajectory(const std::string& path, const Trajectory& trajectory,
 
 void writeTimes(const std::string& path, const Trajectory& trajectory) {
   writeFileAtomically(path, [&](std::ostream& os) {
-    detail::useFullPrecision(os);
-    for (const StampedPose& pose : trajectory) os << pose.t << '\n';
+    for (const StampedPose& pose : trajectory) os << detail::Exact{pose.t} << '\n';
   });
 }
 
