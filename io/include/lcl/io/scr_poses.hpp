@@ -43,7 +43,7 @@ struct ScrObservation {
 std::vector<ScrObservation> readScrPoses(const std::string& path,
                                          double quaternion_tolerance = 1e-2);
 
-/// Writes `observations` (17 significant digits, atomically); lines with fit statistics get 11
+/// Writes `observations` (every number exact, atomically); lines with fit statistics get 11
 /// columns, the others 8.
 void writeScrPoses(const std::string& path, const std::vector<ScrObservation>& observations);
 

@@ -19,7 +19,8 @@
 /// `lcl::Error`. Blank lines and lines starting with `#` are skipped. Quaternions within the
 /// tolerance are normalized (PIN-SLAM's TUM files keep only 4 decimals). A coordinate beyond
 /// 1e8 m is an error too (corrupt input), and a UTF-8 byte order mark is skipped.
-/// Writers use 17 significant digits and write atomically (atomic_file.hpp).
+/// Writers write each number exactly (the shortest text that reads back as it) and atomically
+/// (atomic_file.hpp).
 
 #include <cstddef>
 #include <string>
@@ -76,14 +77,14 @@ TrajectoryFormat detectTrajectoryFormat(const std::string& path);
 Trajectory readTrajectory(const std::string& path, const TrajectoryReadOptions& options = {},
                           TrajectoryFormat* format_read = nullptr);
 
-/// Writes `trajectory` in `format` (not kAuto) to `path`, 17 significant digits, atomically.
+/// Writes `trajectory` in `format` (not kAuto) to `path`, every number exact, atomically.
 /// KITTI drops the times (write them separately with writeTimes if needed); HeLiPR rounds
 /// them to integer nanoseconds; NCLT to integer microseconds. Throws InvalidArgument for
 /// kAuto, lcl::Error if the file cannot be written.
 void writeTrajectory(const std::string& path, const Trajectory& trajectory,
                      TrajectoryFormat format);
 
-/// Writes one time per line (s, 17 significant digits), the layout of KITTI's times files.
+/// Writes one time per line (s, exact), the layout of KITTI's times files.
 void writeTimes(const std::string& path, const Trajectory& trajectory);
 
 /// The timestamps of `trajectory`, in order.
