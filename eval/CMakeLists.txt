@@ -1,28 +1,23 @@
 # OpenCV (core, imgproc) draws the plot and libpng encodes it, in src/plot.cpp and
 # src/png_encoding.cpp only, PRIVATE. OpenCV's imgcodecs is left out of the library: it loads
 # about 120 more shared libraries (GDAL and its dependencies), some 60 ms at the start of every
-# lcl command; the plot test decodes the PNG with it. Debian's per-module -dev packages ship the
-# headers and libraries without OpenCVConfig.cmake (that comes with libopencv-dev), so fall back
-# to finding the libraries directly.
+# lcl command; only the plot tests, which decode the PNG with it, need it (tests/eval).
+# Debian's per-module -dev packages ship the headers and libraries without OpenCVConfig.cmake
+# (that comes with libopencv-dev), so fall back to finding the libraries directly.
 find_package(PNG REQUIRED)
-find_package(OpenCV QUIET COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV QUIET COMPONENTS core imgproc)
 if(OpenCV_FOUND)
   set(LCL_OPENCV_INCLUDE_DIRS ${OpenCV_INCLUDE_DIRS})
   set(LCL_OPENCV_LIBS opencv_core opencv_imgproc)
-  set(LCL_OPENCV_IMGCODECS opencv_imgcodecs)
 else()
   find_path(LCL_OPENCV_INCLUDE_DIRS opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
-  set(LCL_OPENCV_LIBS "")
-  foreach(component core imgproc imgcodecs)
-    find_library(LCL_OPENCV_${component} opencv_${component} REQUIRED)
-  endforeach()
+  find_library(LCL_OPENCV_core opencv_core REQUIRED)
+  find_library(LCL_OPENCV_imgproc opencv_imgproc REQUIRED)
   set(LCL_OPENCV_LIBS ${LCL_OPENCV_core} ${LCL_OPENCV_imgproc})
-  set(LCL_OPENCV_IMGCODECS ${LCL_OPENCV_imgcodecs})
 endif()
-# Visible to tests/eval, whose plot test decodes the PNG with OpenCV.
+# Visible to tests/eval, which adds imgcodecs to decode the plots.
 set(LCL_OPENCV_INCLUDE_DIRS ${LCL_OPENCV_INCLUDE_DIRS} CACHE INTERNAL "")
 set(LCL_OPENCV_LIBS ${LCL_OPENCV_LIBS} CACHE INTERNAL "")
-set(LCL_OPENCV_IMGCODECS ${LCL_OPENCV_IMGCODECS} CACHE INTERNAL "")
 
 lcl_add_module(eval
   SOURCES

@@ -4,7 +4,6 @@
 #include <zlib.h>
 
 #include <csetjmp>
-#include <new>
 
 #include "lcl/core/exceptions.hpp"
 
@@ -17,27 +16,38 @@ struct PngSink {
   std::string warnings;  // libpng says why in a warning, then fails with "Invalid IHDR data"
 };
 
+// libpng calls these from its C frames: no exception may leave them, and a longjmp
+// (png_error, png_longjmp) must not leave a catch handler, so each one ends its handler first.
+
 void appendBytes(png_structp png, png_bytep data, png_size_t length) {
   auto* sink = static_cast<PngSink*>(png_get_io_ptr(png));
+  bool appended = false;
   try {
     sink->bytes->insert(sink->bytes->end(), data, data + length);
-  } catch (const std::bad_alloc&) {
-    png_error(png, "out of memory");
+    appended = true;
+  } catch (...) {
   }
+  if (!appended) png_error(png, "out of memory");
 }
 
 void flushNothing(png_structp) {}
 
-// libpng's errors end in a longjmp back to encodeRows (an exception must not cross its C
-// frames); the message is kept for the Error thrown there.
+// libpng's errors end in a longjmp back to encodeRows; the message is kept for the Error
+// thrown there.
 void keepErrorAndJump(png_structp png, png_const_charp message) {
-  static_cast<PngSink*>(png_get_error_ptr(png))->error = message;
+  try {
+    static_cast<PngSink*>(png_get_error_ptr(png))->error = message;
+  } catch (...) {
+  }
   png_longjmp(png, 1);
 }
 
 void keepWarning(png_structp png, png_const_charp message) {
-  std::string& warnings = static_cast<PngSink*>(png_get_error_ptr(png))->warnings;
-  warnings += (warnings.empty() ? "" : "; ") + std::string(message);
+  try {
+    std::string& warnings = static_cast<PngSink*>(png_get_error_ptr(png))->warnings;
+    warnings += (warnings.empty() ? "" : "; ") + std::string(message);
+  } catch (...) {  // a warning lost to a failed allocation: the encoding goes on
+  }
 }
 
 /// False if libpng reported an error. Nothing with a destructor lives in this frame, which the

@@ -9,4 +9,10 @@ lcl_add_test(lcl_eval_tests
 # png_encoding_test tests the private encoder of the plots.
 target_include_directories(lcl_eval_tests PRIVATE ${PROJECT_SOURCE_DIR}/eval/src)
 target_include_directories(lcl_eval_tests SYSTEM PRIVATE ${LCL_OPENCV_INCLUDE_DIRS})
+# OpenCV's imgcodecs decodes the plots: an independent reader of what libpng wrote.
+if(TARGET opencv_imgcodecs)
+  set(LCL_OPENCV_IMGCODECS opencv_imgcodecs)
+else()
+  find_library(LCL_OPENCV_IMGCODECS opencv_imgcodecs REQUIRED)
+endif()
 target_link_libraries(lcl_eval_tests PRIVATE ${LCL_OPENCV_LIBS} ${LCL_OPENCV_IMGCODECS})

@@ -39,11 +39,12 @@ TEST(PngEncoding, OpenCvDecodesTheExactPixels) {
 }
 
 TEST(PngEncoding, LibpngErrorsAndEmptyImagesAreLclErrors) {
-  std::vector<unsigned char> row(16, 0);
-  // libpng refuses widths beyond its limit of a million pixels in png_set_IHDR, before it reads
-  // a row; its message comes through the longjmp.
+  // libpng refuses widths beyond its limit of a million pixels in png_set_IHDR; its message
+  // comes through the longjmp. The row is whole, for a libpng built without that limit.
+  const int width = 2000000;
+  std::vector<unsigned char> row(3 * static_cast<std::size_t>(width), 0);
   try {
-    encodeBgrPng(row.data(), 2000000, 1, row.size(), "plot 'x.png'");
+    encodeBgrPng(row.data(), width, 1, row.size(), "plot 'x.png'");
     FAIL() << "no error";
   } catch (const InvalidArgument&) {
     FAIL() << "the size check, not libpng";
