@@ -133,8 +133,9 @@ std::vector<io::ScrObservation> readScr(const FuseOptions& o) {
 /// with the wrong frames: fewer than half of the frames inside the SCR time span have an SCR
 /// pose (not so when SCR runs at the LiDAR's rate or faster) and fewer than half of the SCR
 /// poses inside the SLAM time span have a frame within the tolerance (not so when SCR runs
-/// slower on the same clock), or fewer than half of all SCR poses lie inside the SLAM time span.
-/// An error when the SLAM times are made up (KITTI without --slam-times), a note otherwise.
+/// slower on the same clock), or the SCR poses inside the SLAM time span are fewer than half of
+/// what their rate puts there (they share a few stamps and run on beyond: posesInSpan). An error
+/// when the SLAM times are made up (KITTI without --slam-times), a note otherwise.
 void checkTimeBases(const FuseOptions& o, const FuseInputs& in,
                     const std::vector<io::ScrObservation>& scr, bool slam_has_real_times) {
   const std::vector<double> frame_times = io::timesOf(in.slam);
@@ -152,10 +153,16 @@ void checkTimeBases(const FuseOptions& o, const FuseInputs& in,
     poses_near_a_frame += nearest <= o.scr_max_dt_s ? 1 : 0;
   }
   if (2 * frames_paired >= frames_inside) return;
+  std::vector<double> scr_times;
+  scr_times.reserve(scr.size());
+  for (const io::ScrObservation& pose : scr) scr_times.push_back(pose.t);
+  const PosesInSpan scr_in = posesInSpan(scr_times, frame_times.front(), frame_times.back());
   std::string what;
-  if (2 * poses_inside < scr.size()) {
+  if (scr_in.fewerThanHalfExpected()) {
     what = scrSourceName(o) + ": only " + std::to_string(poses_inside) + " of the " +
-           std::to_string(scr.size()) + " SCR poses lie within the time span of " + o.slam;
+           std::to_string(scr.size()) + " SCR poses lie within the time span of " + o.slam +
+           ", where their rate puts about " +
+           std::to_string(static_cast<long long>(std::lround(scr_in.expected)));
   } else if (2 * poses_near_a_frame < poses_inside) {
     what = scrSourceName(o) + ": only " + std::to_string(poses_near_a_frame) + " of the " +
            std::to_string(poses_inside) + " SCR poses within the time span of " + o.slam +

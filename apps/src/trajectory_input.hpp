@@ -2,6 +2,7 @@
 // Reading a trajectory named on the command line, with its format and, for KITTI, a times file.
 
 #include <string>
+#include <vector>
 
 #include "lcl/io/association.hpp"
 #include "lcl/io/trajectory.hpp"
@@ -20,12 +21,23 @@ struct LoadedTrajectory {
 LoadedTrajectory loadTrajectory(const std::string& path, const std::string& format,
                                 const std::string& times, const std::string& option);
 
+/// The poses of a file whose times lie in [begin, end], and how many its mean rate over its own
+/// span puts there: far fewer inside than expected means the file's poses gather elsewhere, as
+/// when it shares only a few stamps with the other file and runs on another clock.
+struct PosesInSpan {
+  std::size_t inside = 0;
+  double expected = 0.0;
+  bool fewerThanHalfExpected() const { return 2.0 * static_cast<double>(inside) < expected; }
+};
+PosesInSpan posesInSpan(const std::vector<double>& times, double begin, double end);
+
 /// Throws InvalidArgument naming both files and their time spans unless some pose of
 /// `ground_truth` lies within `params.max_time_difference_s` of a pose of `estimate`: checked
 /// before a long run, so that a ground truth on another time base fails at once. The message
-/// names `tolerance_option`, the option that widens the tolerance. When fewer than half of the
-/// shorter file's poses pair, a note on stderr (prefixed "lcl `command`:") says so: the metrics
-/// are then over a few chance pairs.
+/// names `tolerance_option`, the option that widens the tolerance. A note on stderr (prefixed
+/// "lcl `command`:") says when the metrics may be over a few chance pairs: fewer than half of
+/// either file's poses in the time span both cover pair, or either file has fewer than half of
+/// the poses there that its rate would put (posesInSpan).
 void requireTimeOverlap(const io::Trajectory& estimate, const std::string& estimate_path,
                         const io::Trajectory& ground_truth, const std::string& ground_truth_path,
                         const io::AssociationParams& params, const std::string& tolerance_option,

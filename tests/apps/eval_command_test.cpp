@@ -66,18 +66,35 @@ TEST(EvalCommand, AFewChancePairsGiveANoteOnTheTimeBase) {
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("2 paired by time"), std::string::npos) << run.out;
   EXPECT_NE(run.err.find("lcl eval: " + gt +
-                         ": only 2 of the 2000 poses of the shorter file pair "
-                         "with " +
+                         ": only 2 of its 2000 poses lie in the time span it "
+                         "shares with " +
                          kDemo + "slam.tum"),
             std::string::npos)
       << run.err;
   EXPECT_NE(run.err.find("are they stamped on the same time base? (--max-dt widens"),
             std::string::npos)
       << run.err;
-  const testing::CliRun same_clock =
-      runLcl(dir, {"eval", "--est", kDemo + "slam.tum", "--gt", kDemo + "gt.tum"});
-  ASSERT_EQ(same_clock.exit_code, 0) << same_clock.err;
-  EXPECT_EQ(same_clock.err.find("time base"), std::string::npos) << same_clock.err;
+  // The same clock: the whole ground truth; its first 300 poses only, at ten times the rate
+  // (every pose of the estimate in that span pairs); its last 300.
+  const io::Trajectory whole = io::readTrajectory(kDemo + "gt.tum");
+  io::Trajectory first_fast, last;
+  for (std::size_t k = 0; k < 300; ++k) {
+    for (int copy = 0; copy < 10; ++copy) {
+      first_fast.push_back({whole[k].t + 0.001 * copy, whole[k].T_world_body});
+    }
+  }
+  last.assign(whole.end() - 300, whole.end());
+  const std::string fast = dir.file("first_fast.tum");
+  const std::string tail = dir.file("last.tum");
+  io::writeTrajectory(fast, first_fast, io::TrajectoryFormat::kTum);
+  io::writeTrajectory(tail, last, io::TrajectoryFormat::kTum);
+  for (const std::string& ground_truth : {kDemo + "gt.tum", fast, tail}) {
+    const testing::CliRun same_clock =
+        runLcl(dir, {"eval", "--est", kDemo + "slam.tum", "--gt", ground_truth});
+    ASSERT_EQ(same_clock.exit_code, 0) << same_clock.err;
+    EXPECT_EQ(same_clock.err.find("time base"), std::string::npos)
+        << ground_truth << ": " << same_clock.err;
+  }
 }
 
 // The demo's ground truth as poses of PIN-SLAM's NCLT body: the extrinsic brings them back.

@@ -286,8 +286,10 @@ TEST(FuseCommand, ScrOnAnotherTimeBaseIsAnErrorOrANote) {
   const std::string scr_later = later.write("scr.tum", shifted.str());
   const FuseRun outside = fuse(later, later.write("slam.tum", straightTum(0.0, 200)), scr_later,
                                {"--anchor", "gt-first", "--gt", later.file("slam.tum")});
-  EXPECT_NE(outside.run.err.find(scr_later + ": only 2 of the 200 SCR poses lie within the time "
-                                             "span of "),
+  EXPECT_NE(outside.run.err.find(scr_later +
+                                 ": only 2 of the 200 SCR poses lie within the time "
+                                 "span of " +
+                                 later.file("slam.tum") + ", where their rate puts about "),
             std::string::npos)
       << outside.run.err;
   // Same clock, other rates: SCR at 30 Hz over the first 10 s of 40, and at 2.5 Hz (every
@@ -307,6 +309,9 @@ TEST(FuseCommand, ScrOnAnotherTimeBaseIsAnErrorOrANote) {
   };
   quiet("scr30hz.tum", 1.0 / 30.0, 300);
   quiet("scr2.5hz.tum", 0.4, 100);
+  // At 1 Hz over 100 s, the SLAM frames over the first 40 s only: 40 of the 101 SCR poses lie
+  // inside the SLAM's span, as their rate puts there.
+  quiet("scr1hz_longer.tum", 1.0, 101);
 }
 
 TEST(FuseCommand, GroundTruthOnAnotherTimeBaseFailsBeforeTheRun) {
