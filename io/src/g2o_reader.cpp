@@ -98,12 +98,8 @@ class LineParser {
 
   double number(std::size_t field) const {
     const std::string_view token = tokens_[field];
-    // from_chars takes no leading '+', which some writers print ("+0.000"); strtod would.
-    const std::string_view digits =
-        token.size() > 1 && token[0] == '+' && token[1] != '-' ? token.substr(1) : token;
     double value = 0.0;
-    const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
-    if (error != std::errc() || end != digits.data() + digits.size()) {
+    if (!detail::parseDecimal(token, value)) {
       fail("field " + std::to_string(field) + ": '" + std::string(token) + "' is not a number");
     }
     if (!std::isfinite(value)) {

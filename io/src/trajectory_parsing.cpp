@@ -75,21 +75,27 @@ std::vector<std::string> splitFields(const std::string& text, char separator) {
   return fields;
 }
 
-bool parseDecimal(const std::string& text, double& value) {
+bool parseDecimal(std::string_view text, double& value) {
   // from_chars (no locale, several times faster than strtod) takes no leading '+', which some
-  // writers print, and no hexadecimal without being asked.
-  const char* begin = text.c_str();
-  const char* const end = begin + text.size();
-  if (begin != end && *begin == '+' && end - begin > 1 && begin[1] != '-' && begin[1] != '+') {
-    ++begin;
-  }
-  const std::from_chars_result parsed = std::from_chars(begin, end, value);
+  // writers print ("+0.000"), and no hexadecimal unless asked.
+  if (text.size() > 1 && text[0] == '+' && text[1] != '-' && text[1] != '+') text.remove_prefix(1);
+  const char* const end = text.data() + text.size();
+  std::from_chars_result parsed = std::from_chars(text.data(), end, value);
   if (parsed.ec == std::errc::result_out_of_range) {
-    value = std::strtod(begin, nullptr);  // beyond a double: inf, which the callers reject
-  } else if (parsed.ec != std::errc()) {
-    return false;
+    // Beyond a double's range: inf (which the callers reject) or the nearest small value.
+    long double wide = 0.0L;
+    parsed = std::from_chars(text.data(), end, wide);
+    const bool negative = !text.empty() && text[0] == '-';
+    if (parsed.ec == std::errc::result_out_of_range) {  // beyond a long double's range too
+      value = negative ? -HUGE_VAL : HUGE_VAL;
+      parsed.ec = std::errc();
+    } else if (std::fabs(wide) > std::numeric_limits<double>::max()) {
+      value = negative ? -HUGE_VAL : HUGE_VAL;
+    } else {
+      value = static_cast<double>(wide);
+    }
   }
-  return parsed.ptr == end;
+  return parsed.ec == std::errc() && parsed.ptr == end;
 }
 
 std::vector<double> parseNumbers(const std::string& path, const DataLine& line,

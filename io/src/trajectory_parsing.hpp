@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <ostream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "lcl/core/se3.hpp"
@@ -25,9 +26,10 @@ std::vector<DataLine> readDataLines(const std::string& path);
 /// Splits on white space, or on `separator` (surrounding white space trimmed) if it is not ' '.
 std::vector<std::string> splitFields(const std::string& text, char separator = ' ');
 
-/// Parses the whole of `text` as a decimal number (strtod's syntax without its hexadecimal
-/// forms: "0x10" in a pose file is a corrupt field, not 16); false if any of it is left over.
-bool parseDecimal(const std::string& text, double& value);
+/// Parses the whole of `text` as a decimal number, in any locale (strtod's syntax in the C
+/// locale, without its hexadecimal forms: "0x10" in a pose file is a corrupt field, not 16);
+/// false if any of it is left over. Beyond a double's range it gives +-inf, below it 0.
+bool parseDecimal(std::string_view text, double& value);
 
 /// Parses every field as a finite double; throws ParseError naming the field and its column
 /// (`fields[0]` is column `first_column` of the line, counted from 1).

@@ -67,6 +67,11 @@ INSTANTIATE_TEST_SUITE_P(
                       "field 2: '+-1' is not a number"},
         MalformedCase{"NaN", std::string(kVertex0) + "VERTEX_SE3:QUAT 1 nan 0 0 0 0 0 1\n", 2,
                       "field 2: non-finite value 'nan'"},
+        MalformedCase{"BeyondADouble",
+                      std::string(kVertex0) + "VERTEX_SE3:QUAT 1 0 -1e400 0 0 0 0 1\n", 2,
+                      "field 3: non-finite value '-1e400'"},
+        MalformedCase{"Hexadecimal", std::string(kVertex0) + "VERTEX_SE3:QUAT 1 0x10 0 0 0 0 0 1\n",
+                      2, "field 2: '0x10' is not a number"},
         MalformedCase{
             "InfInInformation",
             std::string(kVertex0) + kVertex1 +

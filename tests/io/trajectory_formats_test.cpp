@@ -55,7 +55,8 @@ TEST(TrajectoryFormats, TumRoundTripIsExact) {
   const Trajectory read = readTrajectory(path);
   ASSERT_EQ(read.size(), written.size());
   for (std::size_t k = 0; k < read.size(); ++k) {
-    EXPECT_EQ(read[k].t, written[k].t) << "17 digits must round-trip a double exactly";
+    EXPECT_EQ(read[k].t, written[k].t)
+        << "the shortest exact text must round-trip a double exactly";
     EXPECT_EQ(read[k].T_world_body.translation(), written[k].T_world_body.translation());
   }
   expectSameTrajectory(read, written, 0.0, 1e-15);
@@ -185,6 +186,15 @@ TEST(TrajectoryFormats, RejectsNanInfAndText) {
   EXPECT_NE(
       parseErrorOf(writeTempFile("txt.tum", "0 0 0 0 0 0 0 1x\n")).find("'1x' is not a number"),
       std::string::npos);
+  // Beyond a double's range (and a long double's): not finite; below it: 0.
+  for (const char* huge : {"1e400", "-1e400", "1e5000"}) {
+    const std::string message =
+        parseErrorOf(writeTempFile("huge.tum", std::string("0 ") + huge + " 0 0 0 0 0 1\n"));
+    EXPECT_NE(message.find(std::string("column 2 '") + huge + "' is not finite"), std::string::npos)
+        << message;
+  }
+  const Trajectory tiny = readTrajectory(writeTempFile("tiny.tum", "0 1e-400 0 0 0 0 0 1\n"));
+  EXPECT_EQ(tiny.front().T_world_body.translation().x(), 0.0);
   // strtod would read these as 16 and 8.
   EXPECT_NE(parseErrorOf(writeTempFile("hex.tum", "0x10 0 0 0 0 0 0 1\n"))
                 .find("hex.tum:1: column 1 '0x10' is not a number"),
@@ -211,9 +221,9 @@ TEST(TrajectoryFormats, AnErrorAfterGuessingTumFrom11NumbersNamesTheGuess) {
       "1 0 0 0 0 1 0 0 0 0 1\n0.9999978 0.0005 -0.002 -0.047 -0.0005 0.9999992 -0.001 "
       "-0.028 0.002 0.001 0.9999971\n");
   const std::string guessed = parseErrorOf(kitti_11);
-  EXPECT_NE(guessed.find("eleven.txt:2: timestamp 0.9999978 goes backwards (previous 1) (read as "
-                         "TUM with SCR fit columns, from the 11 numbers of line 1; a KITTI row has "
-                         "12"),
+  EXPECT_NE(guessed.find("eleven.txt:2: read as TUM with SCR fit columns, from the 11 numbers of "
+                         "line 1 (a KITTI row has 12: give the format explicitly if it is KITTI): "
+                         "timestamp 0.9999978 goes backwards (previous 1)"),
             std::string::npos)
       << guessed;
   TrajectoryReadOptions tum;
