@@ -96,16 +96,10 @@ sim::Trajectory slice(const sim::Trajectory& all, const FrameRange& range,
                          all.begin() + static_cast<std::ptrdiff_t>(range.end));
 }
 
-// TUM line body: `t tx ty tz qx qy qz qw`; compact = 6-decimal time, mm, 7-decimal quaternion.
-void writeTumLine(std::ostream& os, double t, const SE3& T, bool compact) {
+// Compact TUM line body, `t tx ty tz qx qy qz qw`: 6-decimal time, mm, 7-decimal quaternion.
+void writeCompactTumLine(std::ostream& os, double t, const SE3& T) {
   const Vector3& p = T.translation();
   const Eigen::Quaterniond q = T.quaternion();
-  if (!compact) {
-    os.precision(17);
-    os << t << ' ' << p.x() << ' ' << p.y() << ' ' << p.z() << ' ' << q.x() << ' ' << q.y() << ' '
-       << q.z() << ' ' << q.w();
-    return;
-  }
   char line[160];
   std::snprintf(line, sizeof(line), "%.6f %.3f %.3f %.3f %.7f %.7f %.7f %.7f", t, p.x(), p.y(),
                 p.z(), q.x(), q.y(), q.z(), q.w());
@@ -113,9 +107,16 @@ void writeTumLine(std::ostream& os, double t, const SE3& T, bool compact) {
 }
 
 void writeTum(const std::string& path, const sim::Trajectory& trajectory, bool compact) {
+  if (!compact) {
+    io::Trajectory poses;
+    poses.reserve(trajectory.size());
+    for (const sim::StampedPose& p : trajectory) poses.push_back({p.t, p.T_ref_body});
+    io::writeTrajectory(path, poses, io::TrajectoryFormat::kTum);
+    return;
+  }
   io::writeFileAtomically(path, [&](std::ostream& os) {
     for (const sim::StampedPose& p : trajectory) {
-      writeTumLine(os, p.t, p.T_ref_body, compact);
+      writeCompactTumLine(os, p.t, p.T_ref_body);
       os << '\n';
     }
   });
@@ -134,7 +135,7 @@ void writeScr(const std::string& path, const sim::ScrSimResult& scr, bool compac
   }
   io::writeFileAtomically(path, [&](std::ostream& os) {
     for (const sim::ScrFrame& f : scr.frames) {
-      writeTumLine(os, f.t, f.T_world_body, compact);
+      writeCompactTumLine(os, f.t, f.T_world_body);
       char fit[64];
       std::snprintf(fit, sizeof(fit), " %.4f %.4f %d\n", f.inlier_ratio, f.inlier_rmse_m,
                     f.num_points);
