@@ -100,6 +100,22 @@ VectorX localCoordinates(const Value& x, const Value& y) {
       x);
 }
 
+Value vectorValue(const Eigen::Ref<const VectorX>& vector) {
+  switch (vector.size()) {
+    case 1:
+      return Vector1(vector);
+    case 2:
+      return Vector2(vector);
+    case 3:
+      return Vector3(vector);
+    case 6:
+      return Vector6(vector);
+    default:
+      throw InvalidArgument("a vector value has 1, 2, 3 or 6 entries, got " +
+                            std::to_string(vector.size()));
+  }
+}
+
 void Values::insert(Key key, const Value& value) {
   if (!isFinite(value)) {
     throw NumericalError("Values::insert: value of " + key.toString() + " is not finite");

@@ -125,6 +125,32 @@ TEST(ValuesTest, UpdateEraseInsertOrAssign) {
   EXPECT_THROW(values.erase(X(1)), lcl::KeyNotFound);
 }
 
+// As with Eigen everywhere else: an expression or a dynamic-size vector goes in as the vector
+// type of its size.
+TEST(ValuesTest, EigenExpressionsAreStoredAsTheirVectorType) {
+  Values values;
+  const Vector3 v(1, 2, 3);
+  values.insert(L(1), 2.0 * v);
+  EXPECT_EQ(values.at<Vector3>(L(1)), Vector3(2, 4, 6));
+  const lcl::Vector6 six = lcl::Vector6::LinSpaced(1, 6);
+  values.insert(L(2), six.head<2>());
+  EXPECT_EQ(values.at<lcl::Vector2>(L(2)), lcl::Vector2(1, 2));
+  values.insert(L(3), Eigen::VectorXd::Constant(6, 0.5));
+  EXPECT_EQ(values.at<lcl::Vector6>(L(3)), lcl::Vector6::Constant(0.5));
+  values.insert(L(4), Eigen::VectorXd::Constant(1, 7.0));
+  EXPECT_EQ(values.at<lcl::Vector1>(L(4))(0), 7.0);
+  values.update(L(1), v + v);
+  EXPECT_EQ(values.at<Vector3>(L(1)), Vector3(2, 4, 6));
+  EXPECT_THROW(values.update(L(1), six.head<2>()), lcl::TypeMismatch);
+  values.insertOrAssign(L(1), six.tail<3>());
+  EXPECT_EQ(values.at<Vector3>(L(1)), Vector3(4, 5, 6));
+  EXPECT_THROW(values.insert(L(5), Eigen::VectorXd::Zero(4)), lcl::InvalidArgument);
+  EXPECT_THROW(values.insert(L(1), 3.0 * v), lcl::DuplicateKey);
+  EXPECT_THROW(values.insert(L(6), v * NAN), lcl::NumericalError);
+  EXPECT_FALSE(values.exists(L(5)));
+  EXPECT_FALSE(values.exists(L(6)));
+}
+
 // retract(x, local(x, y)) == y and local(x, retract(x, d)) == d for every Value type.
 TEST(ValuesTest, RetractLocalRoundTripForEveryType) {
   std::mt19937 rng(1);

@@ -31,6 +31,9 @@ const char* typeName(const Value& value);
 /// Name of the variable type T (one of Value's), for messages.
 template <class T>
 const char* typeNameOf();
+/// The Value of a column vector of 1, 2, 3 or 6 entries (Vector1 ... Vector6); throws
+/// InvalidArgument for another size.
+Value vectorValue(const Eigen::Ref<const VectorX>& vector);
 
 class Values {
  public:
@@ -42,6 +45,20 @@ class Values {
   void update(Key key, const Value& value);
   /// Inserts or replaces, whatever was there.
   void insertOrAssign(Key key, const Value& value);
+  /// The same for an Eigen column-vector expression (`2 * v`, `v.head<3>()`, a VectorXd of 1, 2,
+  /// 3 or 6 entries): stored as the vector type of its size (vectorValue).
+  template <class Derived>
+  void insert(Key key, const Eigen::MatrixBase<Derived>& vector) {
+    insert(key, vectorValue(vector));
+  }
+  template <class Derived>
+  void update(Key key, const Eigen::MatrixBase<Derived>& vector) {
+    update(key, vectorValue(vector));
+  }
+  template <class Derived>
+  void insertOrAssign(Key key, const Eigen::MatrixBase<Derived>& vector) {
+    insertOrAssign(key, vectorValue(vector));
+  }
   /// Removes `key`; throws KeyNotFound.
   void erase(Key key);
 
