@@ -44,6 +44,7 @@ struct FuseOptions {
   std::string strategy;                              // empty: the config's
   int interval = 0;                                  // 0: the config's
   std::string anchor;                                // empty: the config's
+  std::string world_odom;                            // a known T_world_odom: anchors there
   bool no_gate = false;
   double max_query_fraction = -1.0;  // < 0: the config's
   std::string body_extrinsic;        // empty: the SLAM and SCR bodies are one
@@ -248,7 +249,11 @@ frontends::FusionConfig makeConfig(const FuseOptions& o) {
     }
     c.interval_frames = o.interval;
   }
-  if (o.anchor == "gt-first") c.fusion.anchor_mode = frontends::AnchorMode::kGroundTruthFirst;
+  // A known T_world_odom anchors as the ground truth's first pose does: a tight prior on the
+  // first frame, at T_world_odom * T_odom_body(0).
+  if (o.anchor == "gt-first" || !o.world_odom.empty()) {
+    c.fusion.anchor_mode = frontends::AnchorMode::kGroundTruthFirst;
+  }
   if (o.anchor == "estimate") c.fusion.anchor_mode = frontends::AnchorMode::kEstimate;
   if (o.max_query_fraction >= 0.0) c.fusion.max_query_fraction = o.max_query_fraction;
   if (o.no_gate) {  // the paper's filters only
@@ -312,10 +317,14 @@ void printTable(const eval::Metrics& scr, const eval::Metrics& slam, const eval:
 
 void runFuse(const FuseOptions& o) {
   const frontends::FusionConfig config = makeConfig(o);  // a usage error before long reads
+  std::optional<SE3> T_world_odom;
+  if (!o.world_odom.empty()) T_world_odom = io::parsePoseText(o.world_odom, "--world-odom");
   const FuseInputs in = readInputs(o);
   io::OutputDirectory out_dir(o.out);  // before the run, not after it
   std::optional<SE3> first;
-  if (config.fusion.anchor_mode == frontends::AnchorMode::kGroundTruthFirst) {
+  if (T_world_odom) {
+    first = *T_world_odom * in.slam.front().T_world_body;
+  } else if (config.fusion.anchor_mode == frontends::AnchorMode::kGroundTruthFirst) {
     first = groundTruthAtFirstFrame(in, o);
   }
   frontends::FusionPipeline pipeline = frontends::makeFusionPipeline(
@@ -460,8 +469,14 @@ void addFuseCommand(CLI::App& app) {
       ->check(CLI::IsMember({"dense", "interval", "turning", "uncertainty", "none"}));
   cmd->add_option("--interval", options->interval, "N of the interval strategy")
       ->check(positiveInteger());
-  cmd->add_option("--anchor", options->anchor, "world frame: estimate (default) | gt-first")
-      ->check(CLI::IsMember({"estimate", "gt-first"}));
+  CLI::Option* anchor =
+      cmd->add_option("--anchor", options->anchor, "world frame: estimate (default) | gt-first")
+          ->check(CLI::IsMember({"estimate", "gt-first"}));
+  cmd->add_option("--world-odom", options->world_odom,
+                  "T_world_odom, known: the SLAM's odometry frame in the SCR map's world frame, "
+                  "'tx ty tz qx qy qz qw'; the world frame is anchored there (a tight prior on "
+                  "the first frame, as gt-first does from --gt) instead of estimated")
+      ->excludes(anchor);
   cmd->add_flag(
       "--no-gate", options->no_gate,
       "the paper's filters only: no Mahalanobis gate, segment filter or motion-consistency "

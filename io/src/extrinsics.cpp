@@ -34,9 +34,12 @@ std::vector<LoopClosure> applyBodyExtrinsic(std::vector<LoopClosure> loops,
 
 SE3 parseBodyExtrinsic(const std::string& text) {
   if (text == "nclt-pin-slam") return ncltBodyFromPinSlamBody().inverse();
+  return parsePoseText(text, "body extrinsic", "'tx ty tz qx qy qz qw' or nclt-pin-slam");
+}
+
+SE3 parsePoseText(const std::string& text, const std::string& what, const std::string& expected) {
   const auto fail = [&](const std::string& problem) {
-    return InvalidArgument("body extrinsic '" + text + "': " + problem +
-                           " (expected 'tx ty tz qx qy qz qw' or nclt-pin-slam)");
+    return InvalidArgument(what + " '" + text + "': " + problem + " (expected " + expected + ")");
   };
   std::istringstream in(text);
   std::vector<double> v;

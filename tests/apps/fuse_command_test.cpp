@@ -256,6 +256,35 @@ TEST(FuseCommand, ABodyExtrinsicMovesTheSlamPosesIntoTheScrBody) {
                      "3 numbers");
 }
 
+// A known T_world_odom anchors the world frame without ground truth: the fused poses are the
+// SLAM poses moved by it, and the run is the one gt-first makes from the same first pose.
+TEST(FuseCommand, AKnownWorldFromOdomAnchorsTheWorldFrame) {
+  const TempDir dir;
+  const std::string slam = dir.write("slam.tum", straightTum(0.0, 200));
+  const std::string text = "50 -20 3 0 0 0.38268343236508978 0.92387953251128674";
+  const SE3 T_world_odom = io::parsePoseText(text, "test");
+  io::Trajectory world = io::readTrajectory(slam);
+  for (io::StampedPose& pose : world) pose.T_world_body = T_world_odom * pose.T_world_body;
+  const std::string scr = dir.file("scr.tum");
+  io::writeTrajectory(scr, world, io::TrajectoryFormat::kTum);
+  const FuseRun known = fuse(dir, slam, scr, {"--gt", scr, "--world-odom", text});
+  ASSERT_EQ(known.run.exit_code, 0) << known.run.err;
+  EXPECT_LT(metricOf(io::testing::readText(known.out_dir + "/metrics.json"), "fused", "ate_m"),
+            1e-3);
+  const TempDir other;
+  const FuseRun gt_first = fuse(other, slam, scr, {"--gt", scr, "--anchor", "gt-first"});
+  ASSERT_EQ(gt_first.run.exit_code, 0) << gt_first.run.err;
+  EXPECT_EQ(io::testing::readText(known.out_dir + "/fused.tum"),
+            io::testing::readText(gt_first.out_dir + "/fused.tum"));
+
+  const TempDir bad;
+  expectOneErrorLine(fuse(bad, slam, scr, {"--world-odom", "1 2 3"}), "--world-odom '1 2 3'",
+                     "3 numbers (expected 'tx ty tz qx qy qz qw')");
+  const FuseRun both = fuse(bad, slam, scr, {"--world-odom", text, "--anchor", "estimate"});
+  EXPECT_EQ(both.run.exit_code, 2) << both.run.err;
+  EXPECT_NE(both.run.err.find("--world-odom"), std::string::npos) << both.run.err;
+}
+
 // SCR stamped at KITTI's real frame period (0.1036 s) against frames taken at i * 0.1 s: the
 // stamps drift apart and most SCR poses would pair with no frame, or with the wrong one.
 TEST(FuseCommand, ScrOnAnotherTimeBaseIsAnErrorOrANote) {

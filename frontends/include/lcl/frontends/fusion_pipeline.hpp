@@ -82,7 +82,8 @@ struct LoopClosureParams {
 
 enum class AnchorMode {
   kEstimate,          ///< consensus of the first SCR poses (anchor.hpp)
-  kGroundTruthFirst,  ///< the ground-truth first pose, tight prior on X(0) (paper setup)
+  kGroundTruthFirst,  ///< the ground-truth first pose, tight prior on X(0) (paper setup); a
+                      ///< known T_world_odom: T_world_body_first = T_world_odom * T_odom_body(0)
 };
 
 struct RetractionParams {

@@ -36,6 +36,12 @@ std::vector<LoopClosure> applyBodyExtrinsic(std::vector<LoopClosure> loops,
 /// the text and the problem.
 SE3 parseBodyExtrinsic(const std::string& text);
 
+/// A pose as a command line gives it, `"tx ty tz qx qy qz qw"` (TUM order; the quaternion within
+/// TrajectoryReadOptions::quaternion_tolerance of unit norm, normalized; the translation within
+/// 1e8 m). Throws InvalidArgument "`what` 'text': problem (expected `expected`)".
+SE3 parsePoseText(const std::string& text, const std::string& what,
+                  const std::string& expected = "'tx ty tz qx qy qz qw'");
+
 /// `T_world_odom` that maps the first pose of `odom_trajectory` onto `T_world_first`
 /// (`T_world_first * T_odom_first^-1`). Throws InvalidArgument if the trajectory is empty.
 SE3 worldFromOdomByFirstPose(const SE3& T_world_first, const Trajectory& odom_trajectory);
