@@ -117,16 +117,23 @@ std::vector<double> parseNumbers(const std::string& path, const DataLine& line,
 }
 
 bool isNanosecondTime(const std::string& field) {
+  // Only digits, as many as a nanosecond stamp since 1970 has; one too large for int64 is
+  // still one (secondsOfNanosecondTime names the overflow at its line).
   constexpr std::size_t kMinDigits = 16;
-  std::int64_t ns = 0;
-  return field.size() >= kMinDigits && parseInteger(field, &ns) && ns > 0;
+  return field.size() >= kMinDigits && field.find_first_not_of("0123456789") == std::string::npos &&
+         field.find_first_not_of('0') != std::string::npos;
 }
 
 double secondsOfNanosecondTime(const std::string& path, const DataLine& line,
                                const std::string& field) {
   std::int64_t ns = 0;
   if (!parseInteger(field, &ns)) {
-    throw ParseError(path, line.number, "time '" + field + "' is not integer nanoseconds");
+    const bool digits_only =
+        !field.empty() && field.find_first_not_of("0123456789") == std::string::npos;
+    throw ParseError(
+        path, line.number,
+        "time '" + field + "' is not integer nanoseconds" +
+            (digits_only ? " within 64 bits (up to 9223372036854775807, the year 2262)" : ""));
   }
   constexpr std::int64_t kNsPerS = 1000000000;
   return static_cast<double>(ns / kNsPerS) + static_cast<double>(ns % kNsPerS) * 1e-9;

@@ -132,6 +132,15 @@ TEST(TrajectoryFormats, HeliprNanosecondsDetectedAndRoundTrip) {
   TrajectoryReadOptions as_tum;
   as_tum.format = TrajectoryFormat::kTum;
   EXPECT_NEAR(readTrajectory(path, as_tum)[0].t, 1.692673500123456789e18, 1e3);
+  // A first stamp beyond 64 bits is still one, named at its own line (it was read as TUM
+  // seconds, and the next line "went backwards").
+  const std::string message = parseErrorOf(
+      writeTempFile("helipr_overflow.txt",
+                    "99999999999999999999 1 2 3 0 0 0 1\n1692673500123456789 1 2 3 0 0 0 1\n"));
+  EXPECT_NE(message.find("helipr_overflow.txt:1: time '99999999999999999999' is not integer "
+                         "nanoseconds within 64 bits"),
+            std::string::npos)
+      << message;
 }
 
 TEST(TrajectoryFormats, DetectsTumAndScrColumns) {
