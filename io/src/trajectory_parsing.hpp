@@ -41,7 +41,7 @@ std::vector<double> parseNumbers(const std::string& path, const DataLine& line,
 bool parseInteger(const std::string& field, std::int64_t* value);
 
 /// Whether a time column holds integer nanoseconds since 1970 (HeLiPR's ground truth, ROS
-/// stamps): a positive integer of at least 16 digits (such times have 19).
+/// stamps): at least 16 digits, not all zero (such times have 19; one beyond int64 still counts).
 bool isNanosecondTime(const std::string& field);
 
 /// The time (s) of an integer-nanosecond field, exact to the nanosecond as far as a double
