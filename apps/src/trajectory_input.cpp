@@ -80,9 +80,9 @@ void requireTimeOverlap(const io::Trajectory& estimate, const std::string& estim
            "), where its rate puts about " +
            std::to_string(static_cast<long long>(std::lround(in.expected)));
   } else if (2 * pairs < std::min(estimate_in.inside, ground_truth_in.inside)) {
-    what = ground_truth_path + ": only " + std::to_string(pairs) + " of the " +
-           std::to_string(std::min(estimate_in.inside, ground_truth_in.inside)) + " poses that " +
-           estimate_path + " and it have in their shared time span (" + shared + ") pair";
+    what = ground_truth_path + ": only " + std::to_string(pairs) + " poses pair with " +
+           estimate_path + " in the time span both cover (" + shared + "), where the sparser of " +
+           "the two has " + std::to_string(std::min(estimate_in.inside, ground_truth_in.inside));
   } else {
     return;
   }

@@ -74,6 +74,20 @@ TEST(EvalCommand, AFewChancePairsGiveANoteOnTheTimeBase) {
   EXPECT_NE(run.err.find("are they stamped on the same time base? (--max-dt widens"),
             std::string::npos)
       << run.err;
+  // 7 of every 10 stamps 0.03 s off: 600 pairs, of the 1999 estimated poses within the shared
+  // span (the first is 0.03 s before it).
+  io::Trajectory jittered = io::readTrajectory(kDemo + "gt.tum");
+  for (std::size_t k = 0; k < jittered.size(); ++k) jittered[k].t += k % 10 < 7 ? 0.03 : 0.0;
+  const std::string jittered_gt = dir.file("jittered.tum");
+  io::writeTrajectory(jittered_gt, jittered, io::TrajectoryFormat::kTum);
+  const testing::CliRun few =
+      runLcl(dir, {"eval", "--est", kDemo + "slam.tum", "--gt", jittered_gt});
+  ASSERT_EQ(few.exit_code, 0) << few.err;
+  EXPECT_NE(few.err.find("lcl eval: " + jittered_gt + ": only 600 poses pair with " + kDemo +
+                         "slam.tum in the time span both cover"),
+            std::string::npos)
+      << few.err;
+  EXPECT_NE(few.err.find("where the sparser of the two has 1999"), std::string::npos) << few.err;
   // The same clock: the whole ground truth; its first 300 poses only, at ten times the rate
   // (every pose of the estimate in that span pairs); its last 300.
   const io::Trajectory whole = io::readTrajectory(kDemo + "gt.tum");
