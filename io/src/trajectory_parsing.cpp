@@ -16,10 +16,14 @@
 namespace lcl::io::detail {
 namespace {
 
+// The white space splitFields splits on (std::isspace in the C locale): a line of a form
+// feed is blank, not a line of no fields.
+constexpr const char* kWhiteSpace = " \t\r\n\v\f";
+
 std::string trim(const std::string& s) {
-  const std::size_t begin = s.find_first_not_of(" \t\r");
+  const std::size_t begin = s.find_first_not_of(kWhiteSpace);
   if (begin == std::string::npos) return "";
-  const std::size_t end = s.find_last_not_of(" \t\r");
+  const std::size_t end = s.find_last_not_of(kWhiteSpace);
   return s.substr(begin, end - begin + 1);
 }
 

@@ -182,6 +182,9 @@ TEST(LoopClosures, RejectsBadLinesNamingTheLineAndTheProblem) {
     }
   }
   EXPECT_TRUE(readLoopClosures(writeTempFile("l7.g2o", "")).empty());
+  // A line of white space other than blanks and tabs (a form feed, a vertical tab) is blank:
+  // it was a line of no fields, read past the end (found by fuzzing).
+  EXPECT_TRUE(readLoopClosures(writeTempFile("l7f.g2o", " \f\n\v\n")).empty());
 }
 
 TEST(LoopClosures, KeepTheirLineAndNameTheColumnOfABadNumber) {

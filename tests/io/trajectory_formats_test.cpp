@@ -11,6 +11,7 @@
 
 #include "lcl/core/exceptions.hpp"
 #include "lcl/io/nclt.hpp"
+#include "lcl/io/scr_poses.hpp"
 #include "lcl/io/trajectory.hpp"
 #include "trajectory_test_util.hpp"
 
@@ -318,6 +319,16 @@ TEST(TrajectoryFormats, SkipsAByteOrderMark) {
                                                     "0 1 2 3 0 0 0 1\n"));
   ASSERT_EQ(t.size(), 1u);
   EXPECT_DOUBLE_EQ(t[0].T_world_body.translation().x(), 1.0);
+}
+
+// Form feeds and vertical tabs are white space as blanks are: such a line is blank, and they
+// separate fields (a line of them alone gave no fields, read past the end; found by fuzzing).
+TEST(TrajectoryFormats, EveryKindOfWhiteSpaceIsWhiteSpace) {
+  const std::string path = writeTempFile("ws.tum", " \f\n0\v1 2 3\f0 0 0 1\f\n\v\n");
+  const Trajectory t = readTrajectory(path);
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_EQ(t[0].T_world_body.translation(), Vector3(1, 2, 3));
+  EXPECT_EQ(readScrPoses(path).size(), 1u);
 }
 
 TEST(TrajectoryFormats, ReadsAPipeWithAutoDetection) {
