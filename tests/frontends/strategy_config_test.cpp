@@ -4,6 +4,7 @@
 #include <fstream>
 #include <regex>
 #include <sstream>
+#include <utility>
 #include <vector>
 
 #include "lcl/core/exceptions.hpp"
@@ -309,6 +310,18 @@ TEST(StrategyConfig, RejectsMalformedYamlWithItsLine) {
     const std::string line = tabbed.find(" \t") == std::string::npos ? "2" : "3";
     EXPECT_NE(tab.find("test.yaml:" + line + ": a tab in the indentation"), std::string::npos)
         << tab;
+  }
+  // A stray ',' outside any collection: yaml-cpp's LoadAll never returned on it, growing its
+  // memory without bound (found by fuzzing).
+  for (const auto& [text, line] : {std::pair<std::string, int>{",", 1},
+                                   {", x: 1", 1},
+                                   {"# comment\n\n ,\n", 3},
+                                   {"'a' ,", 1}}) {
+    const std::string stray = errorOf(text);
+    EXPECT_NE(
+        stray.find("test.yaml:" + std::to_string(line) + ": ',' where no YAML value can start"),
+        std::string::npos)
+        << stray;
   }
   // yaml-cpp says "bad file" when its nesting limit stops it.
   const std::string deep = errorOf("odometry: " + std::string(3000, '[') + std::string(3000, ']'));

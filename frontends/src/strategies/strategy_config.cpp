@@ -1,6 +1,7 @@
 #include "lcl/frontends/strategies/strategy_config.hpp"
 
 #include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -8,7 +9,10 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "lcl/core/exceptions.hpp"
 
@@ -385,20 +389,79 @@ bool lineIndentedWithTab(const std::string& text, std::size_t number) {
   return text.find('\t', begin) < std::min(indent_end, text.size());
 }
 
+/// Where each YAML document of a text starts, and its first node.
+class DocumentScan : public YAML::EventHandler {
+ public:
+  struct Document {
+    YAML::Mark start;
+    std::optional<YAML::Mark> first_node;
+  };
+  std::vector<Document> documents;
+
+  void OnDocumentStart(const YAML::Mark& mark) override { documents.push_back({mark, {}}); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { node(mark); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { node(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    node(mark);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    node(mark);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    node(mark);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void node(const YAML::Mark& mark) {
+    if (!documents.empty() && !documents.back().first_node) documents.back().first_node = mark;
+  }
+};
+
+/// The first three documents of `text`. Not YAML::LoadAll: yaml-cpp 0.7's never returns on a
+/// stray ',' outside any [...] or {...} (found by fuzzing): its parser starts a document there
+/// again and again without reading on, so a document that starts where the one before did is
+/// the sign of it.
+std::vector<DocumentScan::Document> firstDocuments(const std::string& text) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentScan scan;
+  while (scan.documents.size() < 3 && parser.HandleNextDocument(scan)) {
+  }
+  return scan.documents;
+}
+
+std::size_t lineOf(const YAML::Mark& mark) {
+  return mark.is_null() ? 0 : static_cast<std::size_t>(mark.line + 1);
+}
+
 }  // namespace
 
 FusionConfig parseFusionConfig(const std::string& yaml_text, const std::string& source,
                                std::optional<StrategyKind> strategy) {
   YAML::Node root;
   try {
-    const std::vector<YAML::Node> documents = YAML::LoadAll(yaml_text);
+    const std::vector<DocumentScan::Document> documents = firstDocuments(yaml_text);
+    for (std::size_t d = 1; d < documents.size(); ++d) {
+      const YAML::Mark& at = documents[d].start;
+      if (at.pos != documents[d - 1].start.pos) continue;
+      const std::size_t pos = static_cast<std::size_t>(at.pos);
+      throw ParseError(source, lineOf(at),
+                       "'" + yaml_text.substr(pos, pos < yaml_text.size() ? 1 : 0) +
+                           "' where no YAML value can start (a ',' separates the entries of "
+                           "[...] or {...} only)");
+    }
     if (documents.size() > 1) {
-      const YAML::Mark mark = documents[1].Mark();
-      throw ParseError(source, mark.is_null() ? 0 : static_cast<std::size_t>(mark.line + 1),
+      throw ParseError(source, lineOf(documents[1].first_node.value_or(documents[1].start)),
                        "a second YAML document (after '---' or '...'): a configuration is one "
                        "document");
     }
-    if (!documents.empty()) root = documents.front();
+    if (!documents.empty()) root = YAML::Load(yaml_text);
   } catch (const YAML::DeepRecursion& e) {  // yaml-cpp's message for it is "bad file"
     throw ParseError(source, static_cast<std::size_t>(e.mark.line + 1),
                      "nested " + std::to_string(e.depth()) +
