@@ -11,6 +11,7 @@ option(LCL_SANITIZER_SUBSET
        "Build only core, factors, backend, io and frontends, without OpenCV and the apps (sanitizer builds)"
        OFF)
 option(LCL_BUILD_BENCH "Build the benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+option(LCL_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang; fuzz/README.md)" OFF)
 
 include(GNUInstallDirs)
 include(cmake/lcl_module.cmake)
@@ -22,6 +23,9 @@ if(LCL_SANITIZE)
   add_compile_options(-O1 -g1)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(LCL_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for libFuzzer in every module
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -36,6 +40,10 @@ if(NOT LCL_SANITIZER_SUBSET)
   add_subdirectory(sim)
   add_subdirectory(eval)
   add_subdirectory(apps)
+endif()
+
+if(LCL_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 add_library(lcl_all INTERFACE)
