@@ -154,10 +154,8 @@ void checkTimeBases(const FuseOptions& o, const FuseInputs& in,
     poses_near_a_frame += nearest <= o.scr_max_dt_s ? 1 : 0;
   }
   if (2 * frames_paired >= frames_inside) return;
-  std::vector<double> scr_times;
-  scr_times.reserve(scr.size());
-  for (const io::ScrObservation& pose : scr) scr_times.push_back(pose.t);
-  const PosesInSpan scr_in = posesInSpan(scr_times, frame_times.front(), frame_times.back());
+  const PosesInSpan scr_in =
+      posesInSpan(io::timesOf(in.scr_trajectory), frame_times.front(), frame_times.back());
   std::string what;
   if (scr_in.fewerThanHalfExpected()) {
     what = scrSourceName(o) + ": only " + std::to_string(poses_inside) + " of the " +
