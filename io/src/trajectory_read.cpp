@@ -188,12 +188,11 @@ Trajectory readTrajectory(const std::string& path, const TrajectoryReadOptions& 
   } catch (const ParseError& e) {
     if (!guessed_tum_from_11) throw;
     // The guess first: a long problem is cut at ParseError's length limit.
-    const std::string prefix = e.file() + ":" + std::to_string(e.line()) + ": ";
-    throw ParseError(e.file(), e.line(),
-                     "read as TUM with SCR fit columns, from the 11 numbers of line " +
-                         std::to_string(lines.front().number) +
-                         " (a KITTI row has 12: give the format explicitly if it is KITTI): " +
-                         std::string(e.what()).substr(prefix.size()));
+    throw ParseError(
+        e.file(), e.line(),
+        "read as TUM with SCR fit columns, from the 11 numbers of line " +
+            std::to_string(lines.front().number) +
+            " (a KITTI row has 12: give the format explicitly if it is KITTI): " + e.problem());
   }
 }
 

@@ -89,13 +89,17 @@ class ParseError : public Error {
   ParseError(std::string file, std::size_t line, const std::string& problem)
       : Error(file + ":" + std::to_string(line) + ": " + printableExcerpt(problem)),
         file_(std::move(file)),
-        line_(line) {}
+        line_(line),
+        problem_(problem) {}
   const std::string& file() const { return file_; }
   std::size_t line() const { return line_; }
+  /// The problem as given, before what() quoted it short and printable.
+  const std::string& problem() const { return problem_; }
 
  private:
   std::string file_;
   std::size_t line_;
+  std::string problem_;
 };
 
 }  // namespace lcl
