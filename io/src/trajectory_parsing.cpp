@@ -89,12 +89,10 @@ bool parseDecimal(std::string_view text, double& value) {
     // Beyond a double's range: inf (which the callers reject) or the nearest small value.
     long double wide = 0.0L;
     parsed = std::from_chars(text.data(), end, wide);
-    const bool negative = !text.empty() && text[0] == '-';
-    if (parsed.ec == std::errc::result_out_of_range) {  // beyond a long double's range too
-      value = negative ? -HUGE_VAL : HUGE_VAL;
+    if (parsed.ec == std::errc::result_out_of_range ||  // beyond a long double's too: inf
+        std::fabs(wide) > std::numeric_limits<double>::max()) {
+      value = !text.empty() && text[0] == '-' ? -HUGE_VAL : HUGE_VAL;
       parsed.ec = std::errc();
-    } else if (std::fabs(wide) > std::numeric_limits<double>::max()) {
-      value = negative ? -HUGE_VAL : HUGE_VAL;
     } else {
       value = static_cast<double>(wide);
     }

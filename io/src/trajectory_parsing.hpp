@@ -28,7 +28,8 @@ std::vector<std::string> splitFields(const std::string& text, char separator = '
 
 /// Parses the whole of `text` as a decimal number, in any locale (strtod's syntax in the C
 /// locale, without its hexadecimal forms: "0x10" in a pose file is a corrupt field, not 16);
-/// false if any of it is left over. Beyond a double's range it gives +-inf, below it 0.
+/// false if any of it is left over. Beyond a double's range it gives +-inf, below it 0 (below a
+/// long double's, +-inf too: such text is corrupt).
 bool parseDecimal(std::string_view text, double& value);
 
 /// Parses every field as a finite double; throws ParseError naming the field and its column
