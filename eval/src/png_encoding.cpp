@@ -57,8 +57,9 @@ bool encodeRows(png_structp png, png_infop info, int width, int height, png_byte
   png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8,
                PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                PNG_FILTER_TYPE_DEFAULT);
-  // Plots are mostly flat colour: the left neighbour predicts a pixel, and runs compress well
-  // (OpenCV's defaults, level 1 with Z_RLE; libpng's filter search alone took 12 % of a fuse).
+  // Plots are mostly flat colour: the left neighbour predicts a pixel, and runs compress well.
+  // Encoding took 12 % of a kitti00_sgloc fuse with libpng's adaptive filters at level 1, 4.7 %
+  // so (perf; the PNG is 191 KB, cv::imencode's was 143 KB).
   png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
   png_set_compression_level(png, 1);
   png_set_compression_strategy(png, Z_RLE);
